@@ -130,7 +130,13 @@ pub fn to_modified(robot: &Robot) -> Result<Robot, KinematicsError> {
     }
     let last = src[src.len() - 1];
     let tool = trans(last.a, 0.0, 0.0) * rot_x(last.alpha) * robot.tool();
-    let mut out = Robot::new(robot.name(), Convention::Modified, joints, *robot.base(), tool)?;
+    let mut out = Robot::new(
+        robot.name(),
+        Convention::Modified,
+        joints,
+        *robot.base(),
+        tool,
+    )?;
     out.copy_homes(robot);
     Ok(out)
 }
@@ -160,7 +166,13 @@ pub fn to_standard(robot: &Robot) -> Result<Robot, KinematicsError> {
         joints.push(Joint { a, alpha, ..*j });
     }
     let base = robot.base() * rot_x(src[0].alpha) * trans(src[0].a, 0.0, 0.0);
-    let mut out = Robot::new(robot.name(), Convention::Standard, joints, base, *robot.tool())?;
+    let mut out = Robot::new(
+        robot.name(),
+        Convention::Standard,
+        joints,
+        base,
+        *robot.tool(),
+    )?;
     out.copy_homes(robot);
     Ok(out)
 }

@@ -2,7 +2,9 @@
 //! product of DH matrices that serves as the reference.
 
 use crate::robot::Var;
-use crate::{modified_matrix, standard_matrix, Convention, KinematicsError, Pose, Robot, MAX_JOINTS};
+use crate::{
+    modified_matrix, standard_matrix, Convention, KinematicsError, Pose, Robot, MAX_JOINTS,
+};
 use nalgebra::{Matrix4, Rotation3, Translation3};
 
 /// Every link frame of one configuration, in the world frame, plus the end-effector.

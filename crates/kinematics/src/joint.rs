@@ -81,8 +81,12 @@ impl Joint {
         let v = self.direction * q;
         match (self.kind, self.axis) {
             (JointKind::Revolute, _) => (self.theta + v, self.a, self.d, self.alpha),
-            (JointKind::Prismatic, PrismaticAxis::Z) => (self.theta, self.a, self.d + v, self.alpha),
-            (JointKind::Prismatic, PrismaticAxis::X) => (self.theta, self.a + v, self.d, self.alpha),
+            (JointKind::Prismatic, PrismaticAxis::Z) => {
+                (self.theta, self.a, self.d + v, self.alpha)
+            }
+            (JointKind::Prismatic, PrismaticAxis::X) => {
+                (self.theta, self.a + v, self.d, self.alpha)
+            }
         }
     }
 }

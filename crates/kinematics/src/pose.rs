@@ -1,6 +1,8 @@
 //! Poses, roll–pitch–yaw angles, quaternions and the pose error vector.
 
-use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{
+    IsometryMatrix3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3, Vector6,
+};
 
 /// A rigid transform (rotation matrix + translation), f64. Products compose frames:
 /// `a * b` is `b` expressed in the frame of `a`.
@@ -36,7 +38,11 @@ pub fn quaternion_wxyz(pose: &Pose) -> [f64; 4] {
 /// `(π/2)·(diag R + 1)` is returned (thesis code, SPEC Eq. 5.1).
 #[inline]
 pub fn angle_axis(r: &Matrix3<f64>) -> Vector3<f64> {
-    let l = Vector3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)]);
+    let l = Vector3::new(
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    );
     let ln = l.norm();
     let tr = r[(0, 0)] + r[(1, 1)] + r[(2, 2)];
     if ln > f64::EPSILON {
@@ -44,7 +50,8 @@ pub fn angle_axis(r: &Matrix3<f64>) -> Vector3<f64> {
     } else if tr > 0.0 {
         Vector3::zeros()
     } else {
-        Vector3::new(r[(0, 0)] + 1.0, r[(1, 1)] + 1.0, r[(2, 2)] + 1.0) * std::f64::consts::FRAC_PI_2
+        Vector3::new(r[(0, 0)] + 1.0, r[(1, 1)] + 1.0, r[(2, 2)] + 1.0)
+            * std::f64::consts::FRAC_PI_2
     }
 }
 

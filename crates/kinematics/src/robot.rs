@@ -1,7 +1,9 @@
 //! The robot model and its precomputed fast chain ("simplified DH", done generally).
 
 use crate::dh::{rot_x, rot_z, trans};
-use crate::{Convention, Joint, JointKind, JointVector, KinematicsError, Pose, PrismaticAxis, MAX_JOINTS};
+use crate::{
+    Convention, Joint, JointKind, JointVector, KinematicsError, Pose, PrismaticAxis, MAX_JOINTS,
+};
 use nalgebra::Vector3;
 use std::path::Path;
 
@@ -54,12 +56,17 @@ pub struct Robot {
 }
 
 fn finite_pose(p: &Pose) -> bool {
-    p.rotation.matrix().iter().all(|v| v.is_finite()) && p.translation.vector.iter().all(|v| v.is_finite())
+    p.rotation.matrix().iter().all(|v| v.is_finite())
+        && p.translation.vector.iter().all(|v| v.is_finite())
 }
 
 fn orthonormal(p: &Pose) -> bool {
     let r = p.rotation.matrix();
-    (r.transpose() * r - nalgebra::Matrix3::identity()).abs().max() < 1e-9 && (r.determinant() - 1.0).abs() < 1e-9
+    (r.transpose() * r - nalgebra::Matrix3::identity())
+        .abs()
+        .max()
+        < 1e-9
+        && (r.determinant() - 1.0).abs() < 1e-9
 }
 
 pub(crate) type Invalid = (String, String);
@@ -72,9 +79,17 @@ pub(crate) fn validate_joints(joints: &[Joint]) -> Result<(), Invalid> {
         ));
     }
     for (i, j) in joints.iter().enumerate() {
-        for (key, v) in [("theta", j.theta), ("a", j.a), ("d", j.d), ("alpha", j.alpha)] {
+        for (key, v) in [
+            ("theta", j.theta),
+            ("a", j.a),
+            ("d", j.d),
+            ("alpha", j.alpha),
+        ] {
             if !v.is_finite() {
-                return Err((format!("joints[{i}].{key}"), format!("a finite number, got {v}")));
+                return Err((
+                    format!("joints[{i}].{key}"),
+                    format!("a finite number, got {v}"),
+                ));
             }
         }
         let [lo, hi] = j.limits;
@@ -85,10 +100,16 @@ pub(crate) fn validate_joints(joints: &[Joint]) -> Result<(), Invalid> {
             ));
         }
         if j.direction != 1.0 && j.direction != -1.0 {
-            return Err((format!("joints[{i}].direction"), format!("1 or -1, got {}", j.direction)));
+            return Err((
+                format!("joints[{i}].direction"),
+                format!("1 or -1, got {}", j.direction),
+            ));
         }
         if j.kind == JointKind::Revolute && j.axis != PrismaticAxis::Z {
-            return Err((format!("joints[{i}].axis"), "no axis on a revolute joint (axis is for prismatic joints)".into()));
+            return Err((
+                format!("joints[{i}].axis"),
+                "no axis on a revolute joint (axis is for prismatic joints)".into(),
+            ));
         }
     }
     Ok(())
@@ -108,10 +129,12 @@ impl Robot {
         base: Pose,
         tool: Pose,
     ) -> Result<Robot, KinematicsError> {
-        Robot::build(name, convention, joints, base, tool).map_err(|(key, expected)| KinematicsError::Invalid {
-            file: Path::new("<robot>").to_path_buf(),
-            key,
-            expected,
+        Robot::build(name, convention, joints, base, tool).map_err(|(key, expected)| {
+            KinematicsError::Invalid {
+                file: Path::new("<robot>").to_path_buf(),
+                key,
+                expected,
+            }
         })
     }
 
@@ -125,7 +148,10 @@ impl Robot {
         validate_joints(&joints)?;
         for (key, p) in [("base", &base), ("tool", &tool)] {
             if !finite_pose(p) || !orthonormal(p) {
-                return Err((key.into(), "a finite rigid transform (orthonormal rotation, det +1)".into()));
+                return Err((
+                    key.into(),
+                    "a finite rigid transform (orthonormal rotation, det +1)".into(),
+                ));
             }
         }
         let n = joints.len();
@@ -135,9 +161,13 @@ impl Robot {
         for j in &joints {
             // lead · V · mid · tail, per convention and joint kind (see module docs of dh.rs).
             let (lead, var, offset, mid, tail) = match (convention, j.kind, j.axis) {
-                (Convention::Standard, JointKind::Revolute, _) => {
-                    (Pose::identity(), Var::RotZ, j.theta, trans(0.0, 0.0, j.d), trans(j.a, 0.0, 0.0) * rot_x(j.alpha))
-                }
+                (Convention::Standard, JointKind::Revolute, _) => (
+                    Pose::identity(),
+                    Var::RotZ,
+                    j.theta,
+                    trans(0.0, 0.0, j.d),
+                    trans(j.a, 0.0, 0.0) * rot_x(j.alpha),
+                ),
                 (Convention::Standard, JointKind::Prismatic, PrismaticAxis::Z) => (
                     rot_z(j.theta),
                     Var::TransZ,
@@ -174,7 +204,11 @@ impl Robot {
                     Pose::identity(),
                 ),
             };
-            let e_var = if var == Var::TransX { Vector3::x() } else { Vector3::z() };
+            let e_var = if var == Var::TransX {
+                Vector3::x()
+            } else {
+                Vector3::z()
+            };
             let mid_z_only = mid.rotation == nalgebra::Rotation3::identity()
                 && mid.translation.vector.x == 0.0
                 && mid.translation.vector.y == 0.0;
@@ -216,24 +250,31 @@ impl Robot {
     /// [`KinematicsError::JointCount`] for a wrong length; [`KinematicsError::Invalid`] when a
     /// value is outside its joint's limits or not finite.
     pub fn with_home(mut self, name: &str, q: &[f64]) -> Result<Robot, KinematicsError> {
-        self.check_home(name, q).map_err(|(key, expected)| KinematicsError::Invalid {
-            file: Path::new("<robot>").to_path_buf(),
-            key,
-            expected,
-        })?;
+        self.check_home(name, q)
+            .map_err(|(key, expected)| KinematicsError::Invalid {
+                file: Path::new("<robot>").to_path_buf(),
+                key,
+                expected,
+            })?;
         self.insert_home(name, q);
         Ok(self)
     }
 
     pub(crate) fn check_home(&self, name: &str, q: &[f64]) -> Result<(), Invalid> {
         if q.len() != self.dof() {
-            return Err((format!("homes.{name}"), format!("{} joint values, got {}", self.dof(), q.len())));
+            return Err((
+                format!("homes.{name}"),
+                format!("{} joint values, got {}", self.dof(), q.len()),
+            ));
         }
         for (i, (&v, j)) in q.iter().zip(&self.joints).enumerate() {
             if !j.within_limits(v) {
                 return Err((
                     format!("homes.{name}[{i}]"),
-                    format!("a value within joint {i}'s limits [{}, {}], got {v}", j.limits[0], j.limits[1]),
+                    format!(
+                        "a value within joint {i}'s limits [{}, {}], got {v}",
+                        j.limits[0], j.limits[1]
+                    ),
                 ));
             }
         }
@@ -289,13 +330,25 @@ impl Robot {
     }
     /// Same robot with another base frame.
     pub fn with_base(&self, base: Pose) -> Result<Robot, KinematicsError> {
-        let mut r = Robot::new(&self.name, self.convention, self.joints.clone(), base, self.tool)?;
+        let mut r = Robot::new(
+            &self.name,
+            self.convention,
+            self.joints.clone(),
+            base,
+            self.tool,
+        )?;
         r.copy_homes(self);
         Ok(r)
     }
     /// Same robot with another tool frame.
     pub fn with_tool(&self, tool: Pose) -> Result<Robot, KinematicsError> {
-        let mut r = Robot::new(&self.name, self.convention, self.joints.clone(), self.base, tool)?;
+        let mut r = Robot::new(
+            &self.name,
+            self.convention,
+            self.joints.clone(),
+            self.base,
+            tool,
+        )?;
         r.copy_homes(self);
         Ok(r)
     }

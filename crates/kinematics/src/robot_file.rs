@@ -25,7 +25,9 @@
 //! sections (collision models, tasks): they read a [`RobotDocument`], take their sections out
 //! of [`RobotDocument::rest`] and reject what remains.
 
-use crate::{pose_from_rpy, Convention, Joint, JointKind, KinematicsError, Pose, PrismaticAxis, Robot};
+use crate::{
+    pose_from_rpy, Convention, Joint, JointKind, KinematicsError, Pose, PrismaticAxis, Robot,
+};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -84,7 +86,15 @@ struct RobotSpec {
 }
 
 /// The keys this crate reads from a robot file.
-pub const ROBOT_KEYS: &[&str] = &["name", "source", "convention", "joints", "base", "tool", "homes"];
+pub const ROBOT_KEYS: &[&str] = &[
+    "name",
+    "source",
+    "convention",
+    "joints",
+    "base",
+    "tool",
+    "homes",
+];
 
 /// A parsed robot file: the robot, its provenance, and the sections this crate does not know.
 #[derive(Clone, Debug)]
@@ -119,12 +129,17 @@ impl RobotDocument {
     /// [`KinematicsError::Parse`] for the first remaining key.
     pub fn deny_rest(&self, also_known: &[&str]) -> Result<(), KinematicsError> {
         if let Some(key) = self.rest.keys().next() {
-            let line = key_line(&self.text, key).map(|l| format!("line {l}: ")).unwrap_or_default();
+            let line = key_line(&self.text, key)
+                .map(|l| format!("line {l}: "))
+                .unwrap_or_default();
             let mut known: Vec<&str> = ROBOT_KEYS.to_vec();
             known.extend_from_slice(also_known);
             return Err(KinematicsError::Parse {
                 file: self.file.clone(),
-                message: format!("{line}unknown key `{key}`, expected one of {}", known.join(", ")),
+                message: format!(
+                    "{line}unknown key `{key}`, expected one of {}",
+                    known.join(", ")
+                ),
             });
         }
         Ok(())
@@ -133,12 +148,13 @@ impl RobotDocument {
 
 /// Line (1-based) where top-level key `key` is first written, if it can be found.
 fn key_line(text: &str, key: &str) -> Option<usize> {
-    text.lines().position(|l| {
-        let t = l.trim_start().trim_start_matches('[').trim_start();
-        t.strip_prefix(key)
-            .is_some_and(|r| r.starts_with([' ', '=', ']', '.', '\t']))
-    })
-    .map(|i| i + 1)
+    text.lines()
+        .position(|l| {
+            let t = l.trim_start().trim_start_matches('[').trim_start();
+            t.strip_prefix(key)
+                .is_some_and(|r| r.starts_with([' ', '=', ']', '.', '\t']))
+        })
+        .map(|i| i + 1)
 }
 
 /// Parses robot-file text. `file` is only used in messages. Extra top-level sections are kept
@@ -171,7 +187,12 @@ pub fn parse_robot(text: &str, file: &Path) -> Result<RobotDocument, KinematicsE
         let direction = match j.direction {
             None | Some(1) => 1.0,
             Some(-1) => -1.0,
-            Some(v) => return Err(invalid(format!("joints[{i}].direction"), format!("1 or -1, got {v}"))),
+            Some(v) => {
+                return Err(invalid(
+                    format!("joints[{i}].direction"),
+                    format!("1 or -1, got {v}"),
+                ))
+            }
         };
         let axis = match (&j.axis, kind) {
             (None, _) | (Some(AxisSpec::Z), JointKind::Prismatic) => PrismaticAxis::Z,
@@ -199,7 +220,10 @@ pub fn parse_robot(text: &str, file: &Path) -> Result<RobotDocument, KinematicsE
             None => Ok(Pose::identity()),
             Some(f) => {
                 if let Some(v) = f.translation.iter().chain(&f.rpy).find(|v| !v.is_finite()) {
-                    return Err(invalid(format!("{key}"), format!("finite translation and rpy, got {v}")));
+                    return Err(invalid(
+                        key.to_string(),
+                        format!("finite translation and rpy, got {v}"),
+                    ));
                 }
                 Ok(pose_from_rpy(f.translation, f.rpy))
             }
@@ -210,7 +234,8 @@ pub fn parse_robot(text: &str, file: &Path) -> Result<RobotDocument, KinematicsE
     if spec.name.trim().is_empty() {
         return Err(invalid("name".into(), "a non-empty name".into()));
     }
-    let mut robot = Robot::build(&spec.name, convention, joints, base, tool).map_err(|(k, e)| invalid(k, e))?;
+    let mut robot =
+        Robot::build(&spec.name, convention, joints, base, tool).map_err(|(k, e)| invalid(k, e))?;
     if let Some(homes) = &spec.homes {
         for (name, value) in homes {
             let key = format!("homes.{name}");
@@ -222,7 +247,9 @@ pub fn parse_robot(text: &str, file: &Path) -> Result<RobotDocument, KinematicsE
             let Some(values) = values else {
                 return Err(invalid(key, "an array of numbers (one per joint)".into()));
             };
-            robot.check_home(name, &values).map_err(|(k, e)| invalid(k, e))?;
+            robot
+                .check_home(name, &values)
+                .map_err(|(k, e)| invalid(k, e))?;
             robot.insert_home(name, &values);
         }
     }

@@ -16,11 +16,17 @@ pub fn random_configuration<R: Rng + ?Sized>(robot: &Robot, rng: &mut R) -> Join
 }
 
 /// End-effector positions of `samples` uniformly drawn configurations.
-pub fn sample_workspace<R: Rng + ?Sized>(robot: &Robot, samples: usize, rng: &mut R) -> Vec<Point3<f64>> {
+pub fn sample_workspace<R: Rng + ?Sized>(
+    robot: &Robot,
+    samples: usize,
+    rng: &mut R,
+) -> Vec<Point3<f64>> {
     (0..samples)
         .filter_map(|_| {
             let q = random_configuration(robot, rng);
-            fk(robot, &q).ok().map(|p| Point3::from(p.translation.vector))
+            fk(robot, &q)
+                .ok()
+                .map(|p| Point3::from(p.translation.vector))
         })
         .collect()
 }

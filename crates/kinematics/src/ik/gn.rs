@@ -26,7 +26,7 @@ pub fn step(jac: &Jacobian, e: &Vector6<f64>, n: usize) -> Option<Step> {
     }
     let svd = h.svd(true, true);
     let smax = svd.singular_values.max();
-    if !(smax > 0.0) {
+    if smax.is_nan() || smax <= 0.0 {
         return None;
     }
     svd.solve(&g, 1e-12 * smax).ok()

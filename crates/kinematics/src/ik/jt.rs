@@ -11,7 +11,7 @@ pub fn step(jac: &Jacobian, e: &Vector6<f64>) -> Option<Step> {
     let g: Step = jac.transpose() * e;
     let jg = jac * g;
     let den = jg.norm_squared();
-    if !(den > 0.0) {
+    if den.is_nan() || den <= 0.0 {
         return None;
     }
     Some(g * (e.dot(&jg) / den))

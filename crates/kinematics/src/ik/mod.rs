@@ -12,7 +12,10 @@ pub mod lm;
 pub mod nr;
 
 use crate::pose::angle_axis;
-use crate::{jacobian_from_frames, link_frames, pose_error, JointVector, KinematicsError, Pose, Robot, MAX_JOINTS};
+use crate::{
+    jacobian_from_frames, link_frames, pose_error, JointVector, KinematicsError, Pose, Robot,
+    MAX_JOINTS,
+};
 use nalgebra::{SVector, Translation3, UnitQuaternion, Vector6};
 use std::path::PathBuf;
 
@@ -93,14 +96,28 @@ impl IkOptions {
         if self.waypoints == 0 {
             return bad("waypoints", "at least 1".into());
         }
-        if !(self.tolerance >= 0.0) || !self.tolerance.is_finite() {
-            return bad("tolerance", format!("a finite number >= 0, got {}", self.tolerance));
+        if !self.tolerance.is_finite() || self.tolerance < 0.0 {
+            return bad(
+                "tolerance",
+                format!("a finite number >= 0, got {}", self.tolerance),
+            );
         }
-        if self.weights.iter().any(|w| !(*w >= 0.0) || !w.is_finite()) || self.weights.iter().all(|w| *w == 0.0) {
-            return bad("weights", format!("six finite numbers >= 0, not all zero, got {:?}", self.weights));
+        if self.weights.iter().any(|w| !w.is_finite() || *w < 0.0)
+            || self.weights.iter().all(|w| *w == 0.0)
+        {
+            return bad(
+                "weights",
+                format!(
+                    "six finite numbers >= 0, not all zero, got {:?}",
+                    self.weights
+                ),
+            );
         }
-        if !(self.damping_bias >= 0.0) || !self.damping_bias.is_finite() {
-            return bad("damping_bias", format!("a finite number >= 0, got {}", self.damping_bias));
+        if !self.damping_bias.is_finite() || self.damping_bias < 0.0 {
+            return bad(
+                "damping_bias",
+                format!("a finite number >= 0, got {}", self.damping_bias),
+            );
         }
         Ok(())
     }
@@ -184,7 +201,12 @@ fn waypoint(start: &Pose, target: &Pose, t: f64) -> Pose {
 /// # Errors
 /// [`KinematicsError::JointCount`] when `q0` has the wrong length; [`KinematicsError::Invalid`]
 /// for options out of range (zero waypoints, negative tolerance or weights, all-zero weights).
-pub fn ik(robot: &Robot, target: &Pose, q0: &[f64], opts: &IkOptions) -> Result<IkResult, KinematicsError> {
+pub fn ik(
+    robot: &Robot,
+    target: &Pose,
+    q0: &[f64],
+    opts: &IkOptions,
+) -> Result<IkResult, KinematicsError> {
     let start = link_frames(robot, q0)?;
     opts.validate()?;
     let n = robot.dof();
@@ -232,7 +254,11 @@ pub fn ik(robot: &Robot, target: &Pose, q0: &[f64], opts: &IkOptions) -> Result<
                 continue 'waypoints;
             }
             if iter == opts.max_iterations {
-                status = if blocked { IkStatus::JointLimit } else { IkStatus::NotConverged };
+                status = if blocked {
+                    IkStatus::JointLimit
+                } else {
+                    IkStatus::NotConverged
+                };
                 break 'waypoints;
             }
             let mut jac = jacobian_from_frames(robot, &frames);
@@ -267,7 +293,8 @@ pub fn ik(robot: &Robot, target: &Pose, q0: &[f64], opts: &IkOptions) -> Result<
     let e = pose_error(target, frames.ee());
     result.error = weighted(&e, &w_sqrt).1;
     result.position_error = e.fixed_rows::<3>(0).norm();
-    result.orientation_error = angle_axis(&(target.rotation.matrix() * frames.ee().rotation.matrix().transpose())).norm();
+    result.orientation_error =
+        angle_axis(&(target.rotation.matrix() * frames.ee().rotation.matrix().transpose())).norm();
     result.status = status;
     result.converged = status == IkStatus::Converged;
     result.q = q;

@@ -10,7 +10,7 @@ use nalgebra::Vector6;
 pub fn step(jac: &Jacobian, e: &Vector6<f64>) -> Option<Step> {
     let svd = jac.svd(true, true);
     let smax = svd.singular_values.max();
-    if !(smax > 0.0) {
+    if smax.is_nan() || smax <= 0.0 {
         return None;
     }
     svd.solve(e, 1e-12 * smax).ok()

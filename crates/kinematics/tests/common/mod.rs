@@ -1,9 +1,9 @@
 //! Shared test helpers: robot files, thesis fixtures and comparisons.
 #![allow(dead_code)]
+// The text prints 1.5708 and 3.1415; the fixtures must keep those values, not π/2 and π.
+#![allow(clippy::approx_constant)]
 
-use armgym_kinematics::{
-    load_robot, Convention, Joint, JointKind, Pose, PrismaticAxis, Robot,
-};
+use armgym_kinematics::{load_robot, Convention, Joint, JointKind, Pose, PrismaticAxis, Robot};
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
@@ -54,6 +54,9 @@ impl Lcg {
 /// A DH row `(θ, a, d, α)` as written in the thesis.
 pub type Row = (f64, f64, f64, f64);
 
+/// Prismatic joints of a fixture: index, axis, direction, limits.
+pub type Prismatic = Vec<(usize, PrismaticAxis, f64, [f64; 2])>;
+
 /// A robot from rows with the given kinds, limits ±π for revolute joints.
 pub fn table(
     name: &str,
@@ -83,7 +86,7 @@ const H: f64 = PI / 2.0;
 
 /// The text's tables (SPEC.md §2, thesis Appendix A), standard then modified, with the
 /// prismatic joints of each robot. Values as printed (1.5708, 3.1415).
-pub fn text_tables() -> Vec<(&'static str, Vec<Row>, Vec<Row>, Vec<(usize, PrismaticAxis, f64, [f64; 2])>)> {
+pub fn text_tables() -> Vec<(&'static str, Vec<Row>, Vec<Row>, Prismatic)> {
     let irb_std = vec![
         (0.0, 0.0, 0.290, -1.5708),
         (-1.5708, -0.270, 0.0, 0.0),
@@ -172,7 +175,7 @@ pub fn text_tables() -> Vec<(&'static str, Vec<Row>, Vec<Row>, Vec<(usize, Prism
 
 /// The modified tables of the thesis's code (THESIS_CODE.md §3), per shipped robot file,
 /// with its prismatic joints translated to this schema's sign convention.
-pub fn code_modified_tables() -> Vec<(&'static str, Vec<Row>, Vec<(usize, PrismaticAxis, f64, [f64; 2])>)> {
+pub fn code_modified_tables() -> Vec<(&'static str, Vec<Row>, Prismatic)> {
     let irb = vec![
         (0.0, 0.0, 0.290, 0.0),
         (-H, 0.0, 0.0, -H),
