@@ -280,3 +280,30 @@ proptest! {
         }
     }
 }
+
+/// Found by the properties above: a knot span of subnormal width made the
+/// basis recurrence divide by it and overflow to NaN.
+#[test]
+fn regression_subnormal_knot_span() {
+    let pts = [[0.0], [0.7021899494587636], [f64::MAX]];
+    let s = BSpline::with_knot_method(1, &pts, KnotMethod::ChordLength).unwrap();
+    assert!(s.knots()[2] > 0.0 && s.knots()[2] < 1e-300);
+    for t in [0.0, 1e-310, 0.5, 1.0] {
+        assert!(s.eval(t).iter().all(|x| !x.is_nan()), "NaN at {t}");
+    }
+    assert_eq!(s.eval(0.0), vec![0.0]);
+}
+
+/// Found by the properties above: T_a = (s0 − sf + v·T)/v overflowed for
+/// huge displacements and gave an infinite acceleration (NaN positions).
+#[test]
+fn regression_lspb_overflowing_blend_time() {
+    let p = Lspb::with_velocity(0.0, f64::MAX, 1e-300, 1.292800952782978, f64::MAX);
+    if let Ok(p) = p {
+        assert!(p.blend_acceleration().is_finite());
+        assert_eq!(p.position(1e-300), 0.0);
+    }
+    let ok = Lspb::new(0.0, 1e300, 0.0, 1.0).unwrap();
+    assert!(ok.position(0.5).is_finite());
+    assert_eq!(ok.position(1.0), 1e300);
+}
