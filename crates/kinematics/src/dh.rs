@@ -1,7 +1,7 @@
 //! Denavit–Hartenberg conventions: the link matrices and conversion between the two forms.
 
 use crate::{Joint, JointKind, KinematicsError, Pose, PrismaticAxis, Robot};
-use nalgebra::{Matrix4, Rotation3, Translation3, Vector3};
+use nalgebra::{Matrix3, Matrix4, Rotation3, Translation3};
 
 /// Which DH form a table is written in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -74,17 +74,23 @@ pub fn modified_matrix(theta: f64, a: f64, d: f64, alpha: f64) -> Matrix4<f64> {
     )
 }
 
+/// `Rot_x(α)` with exact zeros and ones, so that the fast chain can recognise it.
 pub(crate) fn rot_x(alpha: f64) -> Pose {
+    let (s, c) = alpha.sin_cos();
+    let m = Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c);
     Pose::from_parts(
         Translation3::identity(),
-        Rotation3::from_axis_angle(&Vector3::x_axis(), alpha),
+        Rotation3::from_matrix_unchecked(m),
     )
 }
 
+/// `Rot_z(θ)` with exact zeros and ones.
 pub(crate) fn rot_z(theta: f64) -> Pose {
+    let (s, c) = theta.sin_cos();
+    let m = Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0);
     Pose::from_parts(
         Translation3::identity(),
-        Rotation3::from_axis_angle(&Vector3::z_axis(), theta),
+        Rotation3::from_matrix_unchecked(m),
     )
 }
 

@@ -2,6 +2,7 @@
 //! product of DH matrices that serves as the reference.
 
 use crate::robot::Var;
+use crate::sincos::sin_cos_array;
 use crate::{
     modified_matrix, standard_matrix, Convention, KinematicsError, Pose, Robot, MAX_JOINTS,
 };
@@ -13,15 +14,31 @@ use nalgebra::{Matrix4, Rotation3, Translation3};
 /// prismatic joint along x in modified form, see [`Frames::axis`]) on that joint's axis — the
 /// modified-DH frame of the joint, whatever form the robot's table is written in. Colliders and
 /// the Jacobian are placed by these frames.
+///
+/// It is a plain value of fixed size (no heap). To avoid initialising and copying it on every
+/// call in a loop, keep one and refill it with [`link_frames_into`].
 #[derive(Clone, Copy, Debug)]
 pub struct Frames {
     frames: [Pose; MAX_JOINTS],
-    axes: [nalgebra::Vector3<f64>; MAX_JOINTS],
     ee: Pose,
     n: usize,
 }
 
+impl Default for Frames {
+    fn default() -> Self {
+        Frames::new()
+    }
+}
+
 impl Frames {
+    /// An empty set (length 0), to be filled by [`link_frames_into`].
+    pub fn new() -> Frames {
+        Frames {
+            frames: [Pose::identity(); MAX_JOINTS],
+            ee: Pose::identity(),
+            n: 0,
+        }
+    }
     /// Number of link frames (the robot's joint count).
     pub fn len(&self) -> usize {
         self.n
@@ -34,23 +51,29 @@ impl Frames {
     pub fn links(&self) -> &[Pose] {
         &self.frames[..self.n]
     }
-    /// Unit direction of joint `i`'s axis in the world frame (already multiplied by the
-    /// joint's direction). Panics if `i >= len()`.
-    pub fn axis(&self, i: usize) -> &nalgebra::Vector3<f64> {
-        &self.axes[..self.n][i]
-    }
     /// End-effector pose (the last frame times the tool).
     pub fn ee(&self) -> &Pose {
         &self.ee
     }
 }
 
-/// `f ← f · V(value)` in place, the one joint-dependent factor of a link.
+/// Sines and cosines of every revolute joint's angle (offset + direction·q), in one
+/// branch-free pass; entries of prismatic joints and padding are unused.
 #[inline(always)]
-fn apply_var(f: &mut Pose, var: Var, offset: f64, value: f64) {
+fn joint_trig(robot: &Robot, q: &[f64]) -> ([f64; MAX_JOINTS], [f64; MAX_JOINTS]) {
+    let mut angles = [0.0; MAX_JOINTS];
+    for ((a, link), &qi) in angles.iter_mut().zip(&robot.links).zip(q) {
+        *a = link.offset + link.direction * qi;
+    }
+    sin_cos_array(&angles)
+}
+
+/// `f ← f · V(value)` in place, the one joint-dependent factor of a link; `(s, c)` are the
+/// sine and cosine of the joint angle for `RotZ`.
+#[inline(always)]
+fn apply_var(f: &mut Pose, var: Var, value: f64, s: f64, c: f64) {
     match var {
         Var::RotZ => {
-            let (s, c) = (offset + value).sin_cos();
             let m = f.rotation.matrix_mut_unchecked();
             for r in 0..3 {
                 let x = m[(r, 0)];
@@ -81,10 +104,11 @@ fn apply_var(f: &mut Pose, var: Var, offset: f64, value: f64) {
 #[inline]
 pub fn fk(robot: &Robot, q: &[f64]) -> Result<Pose, KinematicsError> {
     robot.check_len(q)?;
+    let (s, c) = joint_trig(robot, q);
     let mut f = robot.g[0];
-    for ((link, k), &qi) in robot.links.iter().zip(&robot.k).zip(q) {
-        apply_var(&mut f, link.var, link.offset, link.direction * qi);
-        f *= k;
+    for (i, ((link, k), &qi)) in robot.links.iter().zip(&robot.k).zip(q).enumerate() {
+        apply_var(&mut f, link.var, link.direction * qi, s[i], c[i]);
+        k.apply(&mut f);
     }
     Ok(f)
 }
@@ -96,16 +120,25 @@ pub fn fk(robot: &Robot, q: &[f64]) -> Result<Pose, KinematicsError> {
 /// [`KinematicsError::JointCount`] when `q.len()` differs from the robot's joint count.
 #[inline]
 pub fn link_frames(robot: &Robot, q: &[f64]) -> Result<Frames, KinematicsError> {
+    let mut out = Frames::new();
+    link_frames_into(robot, q, &mut out)?;
+    Ok(out)
+}
+
+/// [`link_frames`] into an existing [`Frames`], overwriting it: the allocation- and copy-free
+/// form for loops (IK iterations, collision checks).
+///
+/// # Errors
+/// [`KinematicsError::JointCount`] when `q.len()` differs from the robot's joint count; `out`
+/// is then left unchanged.
+#[inline]
+pub fn link_frames_into(robot: &Robot, q: &[f64], out: &mut Frames) -> Result<(), KinematicsError> {
     robot.check_len(q)?;
-    let mut out = Frames {
-        frames: [Pose::identity(); MAX_JOINTS],
-        axes: [nalgebra::Vector3::zeros(); MAX_JOINTS],
-        ee: Pose::identity(),
-        n: q.len(),
-    };
+    out.n = q.len();
+    let (s, c) = joint_trig(robot, q);
     let mut f = robot.g[0];
-    for (i, (link, &qi)) in robot.links.iter().zip(q).enumerate() {
-        apply_var(&mut f, link.var, link.offset, link.direction * qi);
+    for (i, ((link, g), &qi)) in robot.links.iter().zip(&robot.g_fast).zip(q).enumerate() {
+        apply_var(&mut f, link.var, link.direction * qi, s[i], c[i]);
         if link.mid_z_only {
             let z = f.rotation.matrix().column(2).into_owned();
             f.translation.vector += z * link.mid_d;
@@ -113,11 +146,10 @@ pub fn link_frames(robot: &Robot, q: &[f64]) -> Result<Frames, KinematicsError> 
             f *= link.mid;
         }
         out.frames[i] = f;
-        out.axes[i] = f.rotation * link.axis_local * link.direction;
-        f *= robot.g[i + 1];
+        g.apply(&mut f);
     }
     out.ee = f;
-    Ok(out)
+    Ok(())
 }
 
 /// End-effector pose as the plain product `base · A_1 ⋯ A_n · tool` of 4×4 DH matrices in the

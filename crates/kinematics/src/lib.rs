@@ -25,12 +25,13 @@ mod joint;
 mod pose;
 mod robot;
 mod robot_file;
+mod sincos;
 mod singularity;
 mod workspace;
 
 pub use dh::{modified_matrix, standard_matrix, to_modified, to_standard, Convention, DhRow};
 pub use error::KinematicsError;
-pub use fk::{fk, fk_dh, link_frames, Frames};
+pub use fk::{fk, fk_dh, link_frames, link_frames_into, Frames};
 pub use ik::{ik, IkMethod, IkOptions, IkResult, IkStatus};
 pub use jacobian::{jacobian, jacobian_from_frames, Jacobian};
 pub use joint::{Joint, JointKind, JointVector, PrismaticAxis};

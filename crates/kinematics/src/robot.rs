@@ -34,6 +34,65 @@ pub(crate) struct Link {
     pub axis_local: Vector3<f64>,
 }
 
+/// A constant factor of the fast chain, `f ← f·K`, in the cheapest form that is exact for it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Factor {
+    /// `K = Trans(t)·Rot_x(α)` (`rot` false when α = 0): what every DH link reduces to between
+    /// two joint variables. 9 + 12 flops instead of a full rigid product's 63.
+    TransRotX {
+        t: Vector3<f64>,
+        c: f64,
+        s: f64,
+        rot: bool,
+    },
+    /// Any other rigid transform (base, tool, θ offsets of prismatic joints, …).
+    General(Pose),
+}
+
+impl Factor {
+    fn new(k: &Pose) -> Factor {
+        let m = k.rotation.matrix();
+        let is_rot_x = m[(0, 0)] == 1.0
+            && m[(0, 1)] == 0.0
+            && m[(0, 2)] == 0.0
+            && m[(1, 0)] == 0.0
+            && m[(2, 0)] == 0.0
+            && m[(1, 1)] == m[(2, 2)]
+            && m[(1, 2)] == -m[(2, 1)];
+        if is_rot_x {
+            Factor::TransRotX {
+                t: k.translation.vector,
+                c: m[(1, 1)],
+                s: m[(2, 1)],
+                rot: !(m[(1, 1)] == 1.0 && m[(2, 1)] == 0.0),
+            }
+        } else {
+            Factor::General(*k)
+        }
+    }
+
+    /// `f ← f·K`.
+    #[inline(always)]
+    pub(crate) fn apply(&self, f: &mut Pose) {
+        match self {
+            Factor::TransRotX { t, c, s, rot } => {
+                let m = f.rotation.matrix();
+                f.translation.vector += m * t;
+                if *rot {
+                    let m = f.rotation.matrix_mut_unchecked();
+                    for r in 0..3 {
+                        let y = m[(r, 1)];
+                        let z = m[(r, 2)];
+                        m[(r, 1)] = c * y + s * z;
+                        m[(r, 2)] = c * z - s * y;
+                    }
+                }
+            }
+            Factor::General(k) => *f *= k,
+        }
+    }
+}
+
 /// A serial robot: DH table (standard or modified), joint kinds, limits and directions, base
 /// and tool frames, named home configurations.
 ///
@@ -51,8 +110,10 @@ pub struct Robot {
     pub(crate) links: Vec<Link>,
     /// `g[0] = base·lead_1`, `g[i] = tail_i·lead_{i+1}`, `g[n] = tail_n·tool`.
     pub(crate) g: Vec<Pose>,
-    /// Fast end-effector chain: `k[i] = mid_{i+1}·g[i+1]` for i < n, with `g[0]` first.
-    pub(crate) k: Vec<Pose>,
+    /// `g[1..]` as factors (for the link frames).
+    pub(crate) g_fast: Vec<Factor>,
+    /// End-effector chain: `k[i] = mid_i·g[i+1]`, applied after joint i's variable.
+    pub(crate) k: Vec<Factor>,
 }
 
 fn finite_pose(p: &Pose) -> bool {
@@ -230,7 +291,10 @@ impl Robot {
             g.push(tails[i - 1] * leads[i]);
         }
         g.push(tails[n - 1] * tool);
-        let k = (0..n).map(|i| links[i].mid * g[i + 1]).collect();
+        let k = (0..n)
+            .map(|i| Factor::new(&(links[i].mid * g[i + 1])))
+            .collect();
+        let g_fast = g[1..].iter().map(Factor::new).collect();
         Ok(Robot {
             name: name.to_string(),
             convention,
@@ -240,6 +304,7 @@ impl Robot {
             homes: Vec::new(),
             links,
             g,
+            g_fast,
             k,
         })
     }

@@ -13,8 +13,8 @@ pub mod nr;
 
 use crate::pose::angle_axis;
 use crate::{
-    jacobian_from_frames, link_frames, pose_error, JointVector, KinematicsError, Pose, Robot,
-    MAX_JOINTS,
+    jacobian_from_frames, link_frames, link_frames_into, pose_error, JointVector, KinematicsError,
+    Pose, Robot, MAX_JOINTS,
 };
 use nalgebra::{SVector, Translation3, UnitQuaternion, Vector6};
 use std::path::PathBuf;
@@ -287,7 +287,7 @@ pub fn ik(
                 }
             }
             result.iterations += 1;
-            frames = link_frames(robot, &q)?;
+            link_frames_into(robot, &q, &mut frames)?;
         }
     }
     let e = pose_error(target, frames.ee());
