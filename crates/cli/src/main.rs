@@ -1,1 +1,77 @@
-fn main() {}
+//! `armgym`: command-line front end of the armgym framework.
+//!
+//! Commands live one per file; this file only parses the command line, dispatches, and turns
+//! errors into exit codes: 0 success, 2 bad input (usage errors from clap, and
+//! [`error::InputError`]: malformed CSV or robot files, bad option values), 1 anything else.
+
+mod bench_kinematics;
+mod csv;
+mod error;
+mod fk_cmd;
+mod ik_cmd;
+
+use clap::{Parser, Subcommand};
+use std::io::{self, BufWriter, Write};
+use std::process::ExitCode;
+
+/// Deep reinforcement learning for serial robot arms: kinematics tools and benchmarks.
+#[derive(Parser, Debug)]
+#[command(name = "armgym", version)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Forward kinematics: joint configurations (CSV) to end-effector poses (CSV).
+    Fk(fk_cmd::FkArgs),
+    /// Inverse kinematics: target poses (CSV) and start configurations (CSV) to solutions (CSV).
+    Ik(ik_cmd::IkArgs),
+    /// Benchmarks that reproduce the thesis's tables and write a Markdown report.
+    Bench {
+        #[command(subcommand)]
+        what: Bench,
+    },
+}
+
+#[derive(Subcommand, Debug)]
+enum Bench {
+    /// FK timings (thesis Table 5.1), IK along a trajectory (Table 5.3), IK environment steps.
+    Kinematics(bench_kinematics::BenchKinematicsArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    // Commands write CSV through one buffered, locked handle: row-by-row `println!` would lock
+    // and flush per line.
+    let stdout = io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    let result = match &cli.command {
+        Command::Fk(args) => fk_cmd::run(args, &mut out),
+        Command::Ik(args) => ik_cmd::run(args, &mut out),
+        Command::Bench {
+            what: Bench::Kinematics(args),
+        } => bench_kinematics::run(args, &mut out),
+    }
+    .and_then(|()| out.flush().map_err(anyhow::Error::from));
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            // `armgym fk … | head` closing the pipe early is not a failure worth a message.
+            let broken_pipe = e
+                .chain()
+                .filter_map(|c| c.downcast_ref::<io::Error>())
+                .any(|io| io.kind() == io::ErrorKind::BrokenPipe);
+            if broken_pipe {
+                return ExitCode::SUCCESS;
+            }
+            eprintln!("armgym: error: {e:#}");
+            if e.downcast_ref::<error::InputError>().is_some() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::FAILURE
+            }
+        }
+    }
+}
