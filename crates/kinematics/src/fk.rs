@@ -11,7 +11,7 @@ use nalgebra::{Matrix4, Rotation3, Translation3};
 /// Every link frame of one configuration, in the world frame, plus the end-effector.
 ///
 /// Link frame `i` (0-based) is the frame that moves with joint `i` and has its z axis (x for a
-/// prismatic joint along x in modified form, see [`Frames::axis`]) on that joint's axis — the
+/// prismatic joint along x in modified form) on that joint's axis — the
 /// modified-DH frame of the joint, whatever form the robot's table is written in. Colliders and
 /// the Jacobian are placed by these frames.
 ///

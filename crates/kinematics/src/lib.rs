@@ -37,8 +37,8 @@ pub use jacobian::{jacobian, jacobian_from_frames, Jacobian};
 pub use joint::{Joint, JointKind, JointVector, PrismaticAxis};
 pub use pose::{pose_error, pose_from_rpy, quaternion_wxyz, rpy_from_rotation, Pose};
 pub use robot::Robot;
-pub use robot_file::{load_robot, parse_robot, RobotDocument, ROBOT_KEYS};
-pub use singularity::{singularity, Singularity};
+pub use robot_file::{load_robot, parse_robot, RobotDocument, RESERVED_SECTIONS, ROBOT_KEYS};
+pub use singularity::{is_singular, singularity, Singularity};
 pub use workspace::{random_configuration, sample_workspace};
 
 /// Largest number of joints a [`Robot`] may have. Fixed so that joint vectors, frame sets and

@@ -123,12 +123,23 @@ impl RobotDocument {
         parse_robot(&text, path)
     }
 
-    /// Errors if any top-level key is left in [`RobotDocument::rest`], naming it and its line.
+    /// The file's text, as read (for other crates that parse their own sections with line
+    /// numbers, or edit the file).
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// Errors if any top-level key is left in [`RobotDocument::rest`] that is not in
+    /// `also_known` (the keys the caller reads itself), naming it and its line.
     ///
     /// # Errors
     /// [`KinematicsError::Parse`] for the first remaining key.
     pub fn deny_rest(&self, also_known: &[&str]) -> Result<(), KinematicsError> {
-        if let Some(key) = self.rest.keys().next() {
+        if let Some(key) = self
+            .rest
+            .keys()
+            .find(|k| !also_known.contains(&k.as_str()))
+        {
             let line = key_line(&self.text, key)
                 .map(|l| format!("line {l}: "))
                 .unwrap_or_default();
@@ -262,13 +273,20 @@ pub fn parse_robot(text: &str, file: &Path) -> Result<RobotDocument, KinematicsE
     })
 }
 
-/// Reads a robot file strictly: every top-level key must be one of [`ROBOT_KEYS`].
+/// Top-level sections of a robot file that belong to higher layers (`colliders` and
+/// `collision`: the collision crate; `tasks`: the environments). [`load_robot`] skips them
+/// without reading them; the crates that own them validate them (for the whole file, load it
+/// with `armgym_collision::CollisionModel::load`).
+pub const RESERVED_SECTIONS: &[&str] = &["colliders", "collision", "tasks"];
+
+/// Reads a robot file strictly: every top-level key must be one of [`ROBOT_KEYS`] or
+/// [`RESERVED_SECTIONS`] (which are skipped, not validated, here).
 ///
 /// # Errors
 /// [`KinematicsError::Io`], [`KinematicsError::Parse`] (with line) or
 /// [`KinematicsError::Invalid`] (with key), each naming the file.
 pub fn load_robot(path: &Path) -> Result<Robot, KinematicsError> {
     let doc = RobotDocument::load(path)?;
-    doc.deny_rest(&[])?;
+    doc.deny_rest(RESERVED_SECTIONS)?;
     Ok(doc.robot)
 }

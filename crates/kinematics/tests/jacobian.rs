@@ -98,3 +98,39 @@ fn singularity_measures_match_dense_svd_and_detect_wrist_singularity() {
     let jac = jacobian(&r, &[0.3, -1.0, 1.2, -0.5, 0.4, 0.7]).unwrap();
     assert!(singularity(&r, &jac).min_singular_value > 1e-3);
 }
+
+/// The fast singularity test agrees with thresholding the SVD's smallest singular value, on
+/// random configurations of every robot and near-singular ones (wrist aligned).
+#[test]
+fn is_singular_agrees_with_the_svd() {
+    use armgym_kinematics::{is_singular, random_configuration, singularity};
+    use rand::{rngs::StdRng, SeedableRng};
+    let mut rng = StdRng::seed_from_u64(7);
+    for name in [
+        "ur3",
+        "irb120",
+        "irb120_linear",
+        "irb14000_left",
+        "irb14000_right",
+        "epson_ls3",
+    ] {
+        let robot = armgym_kinematics::load_robot(&common::robot_path(name)).unwrap();
+        for k in 0..2000 {
+            let mut q = random_configuration(&robot, &mut rng);
+            if k % 4 == 0 && robot.dof() >= 6 {
+                // Push the wrist towards alignment to get small singular values.
+                let n = robot.dof();
+                q[n - 2] = q[n - 2] * 10f64.powi(-(k as i32 % 12));
+            }
+            let jac = armgym_kinematics::jacobian(&robot, &q).unwrap();
+            let s = singularity(&robot, &jac).min_singular_value;
+            for thr in [1e-10, 1e-6, 1e-3, 1e-2, 0.05, 0.2] {
+                assert_eq!(
+                    is_singular(&robot, &jac, thr),
+                    s < thr,
+                    "{name} q={q:?} sigma_min={s} thr={thr}"
+                );
+            }
+        }
+    }
+}
