@@ -9,6 +9,7 @@ mod csv;
 mod error;
 mod fk_cmd;
 mod ik_cmd;
+mod urdf_cmd;
 
 use clap::{Parser, Subcommand};
 use std::io::{self, BufWriter, Write};
@@ -28,6 +29,8 @@ enum Command {
     Fk(fk_cmd::FkArgs),
     /// Inverse kinematics: target poses (CSV) and start configurations (CSV) to solutions (CSV).
     Ik(ik_cmd::IkArgs),
+    /// URDF of a robot from its DH table, with its collision boxes (stdout or --out FILE).
+    Urdf(urdf_cmd::UrdfArgs),
     /// Benchmarks that reproduce the thesis's tables and write a Markdown report.
     Bench {
         #[command(subcommand)]
@@ -50,6 +53,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Fk(args) => fk_cmd::run(args, &mut out),
         Command::Ik(args) => ik_cmd::run(args, &mut out),
+        Command::Urdf(args) => urdf_cmd::run(args, &mut out),
         Command::Bench {
             what: Bench::Kinematics(args),
         } => bench_kinematics::run(args, &mut out),

@@ -38,6 +38,7 @@ mod place;
 mod reduce;
 mod sat;
 mod self_collision;
+pub mod urdf;
 
 pub use aabb::Aabb;
 pub use collider::{Collider, ColliderFrame};
