@@ -1,5 +1,6 @@
 //! The error kind that maps to exit code 2, and loading robot files as user input.
 
+use armgym_collision::CollisionModel;
 use armgym_kinematics::{load_robot, Robot};
 use std::fmt;
 use std::path::Path;
@@ -26,4 +27,11 @@ impl std::error::Error for InputError {}
 /// line and column (or the offending key for values that parse but are out of range).
 pub fn load_robot_file(path: &Path) -> Result<Robot, InputError> {
     load_robot(path).map_err(|e| InputError(e.to_string()))
+}
+
+/// Loads a robot file with its collision model (`[[colliders]]`, `[collision]`; generated
+/// boxes when there are none), rejecting any key neither layer knows; any failure is an
+/// [`InputError`] naming the file and key.
+pub fn load_robot_and_model(path: &Path) -> Result<(Robot, CollisionModel), InputError> {
+    CollisionModel::load(path).map_err(|e| InputError(e.to_string()))
 }

@@ -4,12 +4,17 @@
 //! errors into exit codes: 0 success, 2 bad input (usage errors from clap, and
 //! [`error::InputError`]: malformed CSV or robot files, bad option values), 1 anything else.
 
+mod bench_collision;
 mod bench_kinematics;
+mod check_cmd;
+mod collision_cmd;
 mod csv;
 mod error;
+mod files;
 mod fk_cmd;
 mod ik_cmd;
 mod urdf_cmd;
+mod workspace_cmd;
 
 use clap::{Parser, Subcommand};
 use std::io::{self, BufWriter, Write};
@@ -31,6 +36,16 @@ enum Command {
     Ik(ik_cmd::IkArgs),
     /// URDF of a robot from its DH table, with its collision boxes (stdout or --out FILE).
     Urdf(urdf_cmd::UrdfArgs),
+    /// Monte Carlo reachable workspace: sampled end-effector positions (CSV), three projections
+    /// (SVG), bounding box and voxel volume (JSON on stdout).
+    Workspace(workspace_cmd::WorkspaceArgs),
+    /// Collision-model tools: `collision reduce` finds the self-collision pair list.
+    Collision {
+        #[command(subcommand)]
+        what: collision_cmd::CollisionCommand,
+    },
+    /// Self-collision, obstacle and singularity flags (CSV) per configuration (CSV).
+    Check(check_cmd::CheckArgs),
     /// Benchmarks that reproduce the thesis's tables and write a Markdown report.
     Bench {
         #[command(subcommand)]
@@ -42,6 +57,8 @@ enum Command {
 enum Bench {
     /// FK timings (thesis Table 5.1), IK along a trajectory (Table 5.3), IK environment steps.
     Kinematics(bench_kinematics::BenchKinematicsArgs),
+    /// Colliders and pair reduction (thesis Table 5.2) with the time per self-collision check.
+    Collision(bench_collision::BenchCollisionArgs),
 }
 
 fn main() -> ExitCode {
@@ -54,9 +71,15 @@ fn main() -> ExitCode {
         Command::Fk(args) => fk_cmd::run(args, &mut out),
         Command::Ik(args) => ik_cmd::run(args, &mut out),
         Command::Urdf(args) => urdf_cmd::run(args, &mut out),
+        Command::Workspace(args) => workspace_cmd::run(args, &mut out),
         Command::Bench {
             what: Bench::Kinematics(args),
         } => bench_kinematics::run(args, &mut out),
+        Command::Bench {
+            what: Bench::Collision(args),
+        } => bench_collision::run(args, &mut out),
+        Command::Collision { what } => collision_cmd::run(what, &mut out),
+        Command::Check(args) => check_cmd::run(args, &mut out),
     }
     .and_then(|()| out.flush().map_err(anyhow::Error::from));
     match result {

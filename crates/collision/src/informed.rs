@@ -4,8 +4,8 @@
 
 use crate::{place_into, self_collision, CollisionModel, Obstacles, PlacedBoxes};
 use armgym_kinematics::{
-    ik, is_singular, jacobian_from_frames, link_frames_into, Frames, IkOptions, IkResult,
-    IkStatus, KinematicsError, Pose, Robot,
+    ik, is_singular, jacobian_from_frames, link_frames_into, Frames, IkOptions, IkResult, IkStatus,
+    KinematicsError, Pose, Robot,
 };
 
 /// The thesis's singularity test: some singular value of J within `1e-10` of zero.
@@ -132,8 +132,10 @@ pub fn check_configuration(
 ) -> Result<ConfigurationCheck, KinematicsError> {
     link_frames_into(robot, q, &mut scratch.frames)?;
     let jac = jacobian_from_frames(robot, &scratch.frames);
-    let singular = opts.singular_threshold > 0.0 && is_singular(robot, &jac, opts.singular_threshold);
-    let need_boxes = opts.check_self_collision || (opts.check_obstacles && !obstacles.items.is_empty());
+    let singular =
+        opts.singular_threshold > 0.0 && is_singular(robot, &jac, opts.singular_threshold);
+    let need_boxes =
+        opts.check_self_collision || (opts.check_obstacles && !obstacles.items.is_empty());
     if need_boxes {
         place_into(robot, model, &scratch.frames, &mut scratch.placed);
     }
@@ -184,7 +186,9 @@ pub fn informed_ik(
     };
     let failure = solver_failure
         .or(check.singular.then_some(IkFailure::Singular))
-        .or(check.self_collision.map(|pair| IkFailure::SelfCollision { pair }))
+        .or(check
+            .self_collision
+            .map(|pair| IkFailure::SelfCollision { pair }))
         .or(check
             .obstacle
             .map(|(collider, obstacle)| IkFailure::Obstacle { collider, obstacle }));

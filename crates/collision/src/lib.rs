@@ -49,8 +49,8 @@ pub use informed::{
     InformedIkOptions, InformedIkResult, THESIS_SINGULAR_THRESHOLD,
 };
 pub use model::{
-    candidate_pairs, ColliderSource, CollisionModel, PairSource, COLLISION_KEYS,
-    DEFAULT_OFFSET, DEFAULT_THICKNESS,
+    candidate_pairs, ColliderSource, CollisionModel, PairSource, COLLISION_KEYS, DEFAULT_OFFSET,
+    DEFAULT_THICKNESS,
 };
 pub use obb::Obb;
 pub use obstacle::{Obstacle, Obstacles, SphereMode};

@@ -266,13 +266,13 @@ fn collider_of_spec(
         toml::Value::String(s) if s == "world" => ColliderFrame::World,
         toml::Value::String(s) if s == "base" => ColliderFrame::Base,
         toml::Value::String(s) if s == "tool" => ColliderFrame::Tool,
-        toml::Value::Integer(k) if *k >= 1 && (*k as usize) <= n => ColliderFrame::Joint(*k as usize),
+        toml::Value::Integer(k) if *k >= 1 && (*k as usize) <= n => {
+            ColliderFrame::Joint(*k as usize)
+        }
         other => {
             return Err(invalid(
                 format!("colliders[{i}].frame"),
-                format!(
-                    "\"world\", \"base\", \"tool\" or a joint index 1..={n}, got {other}"
-                ),
+                format!("\"world\", \"base\", \"tool\" or a joint index 1..={n}, got {other}"),
             ))
         }
     };
@@ -297,7 +297,10 @@ fn collider_of_spec(
         ));
     }
     if c.name.trim().is_empty() {
-        return Err(invalid(format!("colliders[{i}].name"), "a non-empty name".into()));
+        return Err(invalid(
+            format!("colliders[{i}].name"),
+            "a non-empty name".into(),
+        ));
     }
     Ok(Collider {
         name: c.name.clone(),

@@ -14,8 +14,13 @@ pub struct Reduction {
     pub all_pairs: usize,
     /// Pairs with `j − i > offset`, the ones tested.
     pub candidates: Vec<[u16; 2]>,
-    /// Candidates that overlapped in at least one sample, sorted.
+    /// Candidates that overlapped in some samples but not in all, sorted: the list to check.
     pub kept: Vec<[u16; 2]>,
+    /// Candidates that overlapped in every sample: touching by construction (e.g. a small
+    /// dummy box inside the first link's box at the base). They carry no information — the
+    /// robot would always be in collision — and are dropped, as in the thesis (SPEC.md §4;
+    /// the thesis's YuMi list leaves out such pairs).
+    pub always: Vec<[u16; 2]>,
     /// For each candidate, in how many samples it overlapped.
     pub hits: Vec<u64>,
     /// Samples drawn.
@@ -23,9 +28,10 @@ pub struct Reduction {
 }
 
 /// Draws `samples` configurations uniformly within the joint limits and keeps every candidate
-/// pair (`j − i > model.offset`) that overlaps at least once; pairs that never overlap are
-/// dropped. A pair that overlaps in no sample may still overlap in a configuration never
-/// drawn, so use many samples (the thesis: 100 000).
+/// pair (`j − i > model.offset`) that overlaps in at least one sample but not in every one;
+/// pairs that never overlap are dropped, and so are pairs that always overlap (listed in
+/// [`Reduction::always`]). A pair that overlaps in no sample may still overlap in a
+/// configuration never drawn, so use many samples (the thesis: 100 000).
 pub fn reduce_pairs<R: Rng + ?Sized>(
     robot: &Robot,
     model: &CollisionModel,
@@ -49,17 +55,27 @@ pub fn reduce_pairs<R: Rng + ?Sized>(
             }
         }
     }
-    let kept = candidates
-        .iter()
-        .zip(&hits)
-        .filter(|(_, &h)| h > 0)
-        .map(|(p, _)| *p)
-        .collect();
+    let drawn = samples as u64;
+    let select = |keep: &dyn Fn(u64) -> bool| -> Vec<[u16; 2]> {
+        candidates
+            .iter()
+            .zip(&hits)
+            .filter(|(_, &h)| keep(h))
+            .map(|(p, _)| *p)
+            .collect()
+    };
+    let kept = select(&|h| h > 0 && h < drawn);
+    let always = if drawn > 0 {
+        select(&|h| h == drawn)
+    } else {
+        Vec::new()
+    };
     Reduction {
         colliders: model.len(),
         all_pairs: model.all_pair_count(),
         candidates,
         kept,
+        always,
         hits,
         samples,
     }

@@ -6,12 +6,13 @@ use crate::{obb_intersects, PlacedBoxes};
 /// Pairs index [`PlacedBoxes::boxes`]; indices out of range are skipped.
 pub fn self_collision(placed: &PlacedBoxes, pairs: &[[u16; 2]]) -> Option<[u16; 2]> {
     let b = placed.boxes();
-    pairs.iter().copied().find(|&[i, j]| {
-        match (b.get(i as usize), b.get(j as usize)) {
+    pairs
+        .iter()
+        .copied()
+        .find(|&[i, j]| match (b.get(i as usize), b.get(j as usize)) {
             (Some(x), Some(y)) => obb_intersects(x, y),
             _ => false,
-        }
-    })
+        })
 }
 
 /// Every pair of `pairs` whose boxes overlap, written into `out` (cleared first).

@@ -39,7 +39,10 @@ pub use pose::{pose_error, pose_from_rpy, quaternion_wxyz, rpy_from_rotation, Po
 pub use robot::Robot;
 pub use robot_file::{load_robot, parse_robot, RobotDocument, RESERVED_SECTIONS, ROBOT_KEYS};
 pub use singularity::{is_singular, singularity, Singularity};
-pub use workspace::{random_configuration, sample_workspace};
+pub use workspace::{
+    random_configuration, sample_workspace, WorkspaceError, WorkspaceEstimate,
+    AUTO_SAMPLES_PER_VOXEL, MAX_VOXELS_PER_AXIS,
+};
 
 /// Largest number of joints a [`Robot`] may have. Fixed so that joint vectors, frame sets and
 /// Jacobians live on the stack; eight covers a 7-DoF arm on a linear axis.

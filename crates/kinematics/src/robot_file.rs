@@ -135,11 +135,7 @@ impl RobotDocument {
     /// # Errors
     /// [`KinematicsError::Parse`] for the first remaining key.
     pub fn deny_rest(&self, also_known: &[&str]) -> Result<(), KinematicsError> {
-        if let Some(key) = self
-            .rest
-            .keys()
-            .find(|k| !also_known.contains(&k.as_str()))
-        {
+        if let Some(key) = self.rest.keys().find(|k| !also_known.contains(&k.as_str())) {
             let line = key_line(&self.text, key)
                 .map(|l| format!("line {l}: "))
                 .unwrap_or_default();
