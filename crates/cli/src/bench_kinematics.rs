@@ -5,7 +5,11 @@
 //! Everything runs on one thread, with seeded random numbers, so two runs on one machine
 //! differ only by timing noise.
 
-use crate::error::{load_robot_file, InputError};
+use crate::error::{load_robot_and_model, InputError};
+use armgym_collision::{
+    informed_ik, CollisionModel, CollisionScratch, InformedIkOptions, Obstacles,
+    THESIS_SINGULAR_THRESHOLD,
+};
 use armgym_kinematics::{
     fk, fk_dh, ik, jacobian, link_frames, quaternion_wxyz, random_configuration, singularity,
     to_modified, to_standard, IkOptions, IkResult, IkStatus, JointKind, JointVector, Pose, Robot,
@@ -180,6 +184,10 @@ struct TrajRow {
     /// the Jacobian at the sample's own configuration q(t) (how close the path is to a
     /// singularity there).
     failures: Vec<(f64, f64, f64)>,
+    /// Solves the informed checks accepted (converged, not singular, no self-collision).
+    accepted: usize,
+    /// Converged solves the informed checks rejected: sample time and reason.
+    rejections: Vec<(f64, &'static str)>,
     /// Median of that smallest singular value over all samples.
     path_smin_median: f64,
 }
@@ -220,18 +228,18 @@ pub fn run(args: &BenchKinematicsArgs, out: &mut dyn Write) -> anyhow::Result<()
     let dir = robots_dir(args.robots_dir.as_deref());
     let mut robots = Vec::with_capacity(ROBOTS.len());
     for t in &ROBOTS {
-        robots.push(load_robot_file(&dir.join(format!("{}.toml", t.file)))?);
+        robots.push(load_robot_and_model(&dir.join(format!("{}.toml", t.file)))?);
     }
 
     spin_up(sizes.repeats > 1);
     let mut fk_rows = Vec::new();
     let mut traj_rows = Vec::new();
     let mut step_rows = Vec::new();
-    for (i, (t, r)) in ROBOTS.iter().zip(&robots).enumerate() {
+    for (i, (t, (r, model))) in ROBOTS.iter().zip(&robots).enumerate() {
         eprintln!("bench kinematics: {} …", t.label);
         let seed = args.seed.wrapping_add(1000 * i as u64);
         fk_rows.push(fk_timings(r, &sizes, seed)?);
-        traj_rows.push(trajectory_ik(t, r)?);
+        traj_rows.push(trajectory_ik(t, r, model)?);
         let env = IkOptions {
             tolerance: 1e-24,
             ..IkOptions::default()
@@ -425,15 +433,26 @@ fn quaternion_distance(a: &Pose, b: &Pose) -> f64 {
 /// Table 5.3: LM at every sample of the LSPB joint trajectory between the test pair, target
 /// `fk(q(t))`, warm-started from the previous solution (the first from the initial
 /// configuration); 1 waypoint, 500 iterations, E < 1e-30.
-fn trajectory_ik(t: &ThesisRobot, robot: &Robot) -> anyhow::Result<TrajRow> {
+fn trajectory_ik(
+    t: &ThesisRobot,
+    robot: &Robot,
+    model: &CollisionModel,
+) -> anyhow::Result<TrajRow> {
     let q_init = from_thesis_units(robot, t.pair.0)?;
     let q_final = from_thesis_units(robot, t.pair.1)?;
-    let opts = IkOptions {
-        max_iterations: 500,
-        tolerance: 1e-30,
-        waypoints: 1,
-        ..IkOptions::default()
+    let opts = InformedIkOptions {
+        ik: IkOptions {
+            max_iterations: 500,
+            tolerance: 1e-30,
+            waypoints: 1,
+            ..IkOptions::default()
+        },
+        singular_threshold: THESIS_SINGULAR_THRESHOLD,
+        check_self_collision: true,
+        check_obstacles: false,
     };
+    let mut scratch = CollisionScratch::default();
+    let no_obstacles = Obstacles::default();
     let mut q = q_init;
     let mut row = TrajRow {
         solves: 0,
@@ -446,6 +465,8 @@ fn trajectory_ik(t: &ThesisRobot, robot: &Robot) -> anyhow::Result<TrajRow> {
         iterations_converged: 0.0,
         max_iterations: 0,
         failures: Vec::new(),
+        accepted: 0,
+        rejections: Vec::new(),
         path_smin_median: f64::NAN,
     };
     let mut smins = Vec::with_capacity(TRAJECTORY_SAMPLES);
@@ -458,7 +479,20 @@ fn trajectory_ik(t: &ThesisRobot, robot: &Robot) -> anyhow::Result<TrajRow> {
         let target = fk(robot, &qt)?;
         let smin = singularity(robot, &jacobian(robot, &qt)?).min_singular_value;
         smins.push(smin);
-        let r = ik(robot, &target, &q, &opts)?;
+        let informed = informed_ik(
+            robot,
+            model,
+            &no_obstacles,
+            &target,
+            &q,
+            &opts,
+            &mut scratch,
+        )?;
+        let r = informed.ik;
+        row.accepted += usize::from(informed.success());
+        if let (true, Some(f)) = (r.converged, informed.failure) {
+            row.rejections.push((time, f.name()));
+        }
         let reached = fk(robot, &r.q)?;
         row.solves += 1;
         row.converged += usize::from(r.converged);
@@ -739,9 +773,11 @@ fn render(
          metres; IRB 14000 joint order J1, J2, J7, J3, J4, J5, J6). Joint trajectory: LSPB per \
          joint over [0, 1] s (v = 1.5·Δ/t_f, blend t_f/3), sampled at t = k/100, k = 0…100: \
          {TRAJECTORY_SAMPLES} samples, i.e. the start and 100 via points, as the thesis script's \
-         dt = 0.01 grid. At every sample: target = fk(q(t)); LM (Sugihara damping, bias 1e-4), \
-         1 waypoint, at most 500 iterations, converged when E < 1e-30; warm-started from the \
-         previous solution (the first from the initial configuration, whose own sample then \
+         dt = 0.01 grid. At every sample: target = fk(q(t)); informed LM (Sugihara damping, bias \
+         1e-4), 1 waypoint, at most 500 iterations, converged when E < 1e-30, then the thesis's \
+         checks on the solution: singular when σ_min(J) < 1e-10, self-collision on the robot \
+         file's reduced pair list (**accepted** = converged and both checks passed); \
+         warm-started from the previous solution (the first from the initial configuration, whose own sample then \
          takes 0 updates). Means over all {TRAJECTORY_SAMPLES} solves. Orientation error as in \
          the thesis: Euclidean distance between the sign-aligned unit quaternions of target and \
          reached pose; the rotation angle of R_d·Rᵀ is given too. **Iterations** count applied \
@@ -750,19 +786,20 @@ fn render(
     )?;
     writeln!(
         s,
-        "| robot | converged | pos. error [m] | thesis | orient. error (quat.) | thesis | angle [rad] | E | thesis | iterations (mean) | thesis | mean of converged | max |"
+        "| robot | converged | accepted | pos. error [m] | thesis | orient. error (quat.) | thesis | angle [rad] | E | thesis | iterations (mean) | thesis | mean of converged | max |"
     )?;
     writeln!(
         s,
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
     )?;
     for (t, r) in ROBOTS.iter().zip(traj_rows) {
         writeln!(
             s,
-            "| {} | {}/{} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:.2} | {:.2} | {:.2} | {} |",
+            "| {} | {}/{} | {} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:.2} | {:.2} | {:.2} | {} |",
             t.label,
             r.converged,
             r.solves,
+            r.accepted,
             r.position,
             t.ik_means[0],
             r.quaternion,
@@ -777,6 +814,20 @@ fn render(
         )?;
     }
     for (t, r) in ROBOTS.iter().zip(traj_rows) {
+        if !r.rejections.is_empty() {
+            let list: Vec<String> = r
+                .rejections
+                .iter()
+                .map(|(time, why)| format!("t = {time:.2} s ({why})"))
+                .collect();
+            writeln!(
+                s,
+                "\n{}: {} converged solves rejected by the informed checks: {}.",
+                t.label,
+                r.rejections.len(),
+                list.join("; ")
+            )?;
+        }
         if r.failures.is_empty() {
             continue;
         }

@@ -22,7 +22,7 @@
 //! [`fk`]: armgym_kinematics::fk
 
 use crate::{Collider, ColliderFrame, CollisionModel};
-use armgym_kinematics::{link_frames, JointKind, Pose, PrismaticAxis, Robot};
+use armgym_kinematics::{link_frames, rpy_from_rotation, JointKind, Pose, PrismaticAxis, Robot};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use std::fmt::Write;
 
@@ -122,30 +122,6 @@ pub fn joint_origins(robot: &Robot) -> Vec<Pose> {
     out
 }
 
-/// Roll, pitch, yaw with URDF's (and [`armgym_kinematics::pose_from_rpy`]'s) convention
-/// `R = Rz(yaw)·Ry(pitch)·Rx(roll)`, pitch in [−π/2, π/2].
-///
-/// Same convention as [`armgym_kinematics::rpy_from_rotation`], but well conditioned near
-/// pitch ±π/2, where DH frames often are: yaw is taken first, then roll and pitch from
-/// `Rz(yaw)ᵀ·R`, so the angles rebuild `R` to rounding error even where yaw itself is
-/// ill-determined. `rpy_from_rotation` (nalgebra's `euler_angles`) takes pitch from `asin` of
-/// an entry within rounding of ±1 and divides entries of 1e-17 by a cosine of 1e-8, so roll and
-/// yaw become noise: with it, FK through the YuMi right arm's URDF was 0.8 off.
-pub fn rpy(r: &Rotation3<f64>) -> [f64; 3] {
-    let m = r.matrix();
-    let yaw = if m[(0, 0)] == 0.0 && m[(1, 0)] == 0.0 {
-        0.0
-    } else {
-        m[(1, 0)].atan2(m[(0, 0)])
-    };
-    let (sy, cy) = yaw.sin_cos();
-    // Rz(yaw)ᵀ·R = Ry(pitch)·Rx(roll) = [[cp, sp·sr, sp·cr], [0, cr, −sr], [−sp, cp·sr, cp·cr]].
-    let m00 = cy * m[(0, 0)] + sy * m[(1, 0)];
-    let m11 = cy * m[(1, 1)] - sy * m[(0, 1)];
-    let m12 = cy * m[(1, 2)] - sy * m[(0, 2)];
-    [(-m12).atan2(m11), (-m[(2, 0)]).atan2(m00), yaw]
-}
-
 /// Principal moments `[I_xx, I_yy, I_zz]` of a solid cuboid of mass `m` and full edges `size`
 /// about its centre: `I_xx = m·(y² + z²)/12`, …
 pub fn box_inertia(m: f64, size: &Vector3<f64>) -> Vector3<f64> {
@@ -208,7 +184,7 @@ fn triple(v: &Vector3<f64>) -> String {
 }
 
 fn origin(p: &Pose) -> String {
-    let [r, pi, y] = rpy(&p.rotation);
+    let [r, pi, y] = rpy_from_rotation(&p.rotation);
     format!(
         "<origin xyz=\"{}\" rpy=\"{} {} {}\"/>",
         triple(&p.translation.vector),
@@ -299,7 +275,7 @@ pub fn urdf(robot: &Robot, model: &CollisionModel) -> String {
         boxes[slot].push((c, pose));
     }
     let base = robot.base();
-    let [br, bp, by] = rpy(&base.rotation);
+    let [br, bp, by] = rpy_from_rotation(&base.rotation);
     let mut out = String::new();
     out.push_str("<?xml version=\"1.0\"?>\n");
     out.push_str(

@@ -499,7 +499,7 @@ fn rpy_rebuilds_rotations_near_gimbal_lock() {
         let r = Rotation3::from_euler_angles(0.3, -1.1, 0.7)
             * Rotation3::from_euler_angles(0.3, -1.1, 0.7).inverse()
             * Rotation3::from_euler_angles(roll, pitch, yaw);
-        let [a, b, c] = gen::rpy(&r);
+        let [a, b, c] = rpy_from_rotation(&r);
         assert!((-FRAC_PI_2..=FRAC_PI_2).contains(&b));
         let e = (Rotation3::from_euler_angles(a, b, c).matrix() - r.matrix())
             .abs()
@@ -509,13 +509,5 @@ fn rpy_rebuilds_rotations_near_gimbal_lock() {
             "rpy of {:?} rebuilds to {e:e}",
             (roll, pitch, yaw)
         );
-        if k % 4 == 3 && pitch.abs() < 1.5 {
-            // Away from the lock it is the kinematics crate's decomposition.
-            let [x, y, z] = rpy_from_rotation(&r);
-            let wrapped = |d: f64| (d + PI).rem_euclid(2.0 * PI) - PI;
-            assert!(wrapped(x - a).abs() < 1e-12, "roll {x} vs {a}");
-            assert!(wrapped(y - b).abs() < 1e-12, "pitch {y} vs {b}");
-            assert!(wrapped(z - c).abs() < 1e-12, "yaw {z} vs {c}");
-        }
     }
 }

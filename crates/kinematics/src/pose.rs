@@ -16,11 +16,24 @@ pub fn pose_from_rpy(translation: [f64; 3], rpy: [f64; 3]) -> Pose {
     )
 }
 
-/// Roll, pitch, yaw of a rotation, the inverse of [`pose_from_rpy`]'s convention. At pitch
-/// ±π/2 (gimbal lock) roll is returned as 0 and yaw carries the whole rotation about z.
+/// Roll, pitch, yaw of a rotation, the inverse of [`pose_from_rpy`]'s convention, stable at
+/// and near pitch ±π/2: yaw is taken from the first column, the yaw rotation is removed, and
+/// roll and pitch are read from what is left — so `pose_from_rpy` of the result reproduces
+/// `r` to rounding everywhere (at exact gimbal lock, where only yaw ± roll is defined, yaw is
+/// `atan2(R₁₀, R₀₀)` of the rounded first column, or 0 when that column is ±z).
 pub fn rpy_from_rotation(r: &Rotation3<f64>) -> [f64; 3] {
-    let (roll, pitch, yaw) = r.euler_angles();
-    [roll, pitch, yaw]
+    let m = r.matrix();
+    let yaw = if m[(0, 0)] == 0.0 && m[(1, 0)] == 0.0 {
+        0.0
+    } else {
+        m[(1, 0)].atan2(m[(0, 0)])
+    };
+    let (sy, cy) = yaw.sin_cos();
+    // Rz(yaw)ᵀ·R = Ry(pitch)·Rx(roll) = [[cp, sp·sr, sp·cr], [0, cr, −sr], [−sp, cp·sr, cp·cr]].
+    let m00 = cy * m[(0, 0)] + sy * m[(1, 0)];
+    let m11 = cy * m[(1, 1)] - sy * m[(0, 1)];
+    let m12 = cy * m[(1, 2)] - sy * m[(0, 2)];
+    [(-m12).atan2(m11), (-m[(2, 0)]).atan2(m00), yaw]
 }
 
 /// Unit quaternion `[w, x, y, z]` of a pose's rotation, with the sign chosen so that `w ≥ 0`.

@@ -120,7 +120,7 @@ fn is_singular_agrees_with_the_svd() {
             if k % 4 == 0 && robot.dof() >= 6 {
                 // Push the wrist towards alignment to get small singular values.
                 let n = robot.dof();
-                q[n - 2] = q[n - 2] * 10f64.powi(-(k as i32 % 12));
+                q[n - 2] *= 10f64.powi(-(k % 12));
             }
             let jac = armgym_kinematics::jacobian(&robot, &q).unwrap();
             let s = singularity(&robot, &jac).min_singular_value;
