@@ -57,9 +57,16 @@ pub fn place_into(robot: &Robot, model: &CollisionModel, frames: &Frames, out: &
     for (slot, c) in out.boxes[..n].iter_mut().zip(&model.colliders) {
         let f = c.frame.pose(robot, frames);
         let r = f.rotation.matrix();
+        let local = c.offset.rotation.matrix();
+        // Most boxes are aligned with their frame: skip the 3×3 product for them.
+        let axes = if *local == nalgebra::Matrix3::identity() {
+            *r
+        } else {
+            r * local
+        };
         *slot = Obb {
             center: r * c.offset.translation.vector + f.translation.vector,
-            axes: r * c.offset.rotation.matrix(),
+            axes,
             half: c.size * 0.5,
         };
     }
