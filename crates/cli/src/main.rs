@@ -5,6 +5,7 @@
 //! [`error::InputError`]: malformed CSV or robot files, bad option values), 1 anything else.
 
 mod bench_collision;
+mod bench_env;
 mod bench_kinematics;
 mod check_cmd;
 mod collision_cmd;
@@ -13,6 +14,7 @@ mod error;
 mod files;
 mod fk_cmd;
 mod ik_cmd;
+mod rollout_cmd;
 mod urdf_cmd;
 mod workspace_cmd;
 
@@ -46,6 +48,9 @@ enum Command {
     },
     /// Self-collision, obstacle and singularity flags (CSV) per configuration (CSV).
     Check(check_cmd::CheckArgs),
+    /// Episodes of an experiment's reach environment with a scripted policy (CSV: episode,
+    /// return, length, success, end reason).
+    Rollout(rollout_cmd::RolloutArgs),
     /// Benchmarks that reproduce the thesis's tables and write a Markdown report.
     Bench {
         #[command(subcommand)]
@@ -59,6 +64,10 @@ enum Bench {
     Kinematics(bench_kinematics::BenchKinematicsArgs),
     /// Colliders and pair reduction (thesis Table 5.2) with the time per self-collision check.
     Collision(bench_collision::BenchCollisionArgs),
+    /// Reach environments stepped in parallel with random actions: steps/s, episodes, end
+    /// reasons (JSON per configuration), with where the time goes and the proportional
+    /// controller's success on every robot.
+    Env(bench_env::BenchEnvArgs),
 }
 
 fn main() -> ExitCode {
@@ -78,6 +87,10 @@ fn main() -> ExitCode {
         Command::Bench {
             what: Bench::Collision(args),
         } => bench_collision::run(args, &mut out),
+        Command::Bench {
+            what: Bench::Env(args),
+        } => bench_env::run(args, &mut out),
+        Command::Rollout(args) => rollout_cmd::run(args, &mut out),
         Command::Collision { what } => collision_cmd::run(what, &mut out),
         Command::Check(args) => check_cmd::run(args, &mut out),
     }

@@ -103,7 +103,9 @@ impl CollisionModel {
     pub fn load(path: &Path) -> Result<(Robot, CollisionModel), CollisionError> {
         let doc = RobotDocument::load(path)?;
         let model = Self::from_document(&doc)?;
-        doc.deny_rest(COLLISION_KEYS)?;
+        // `tasks` belongs to the environments (armgym-env), which validate it themselves.
+        const ALSO: &[&str] = &["colliders", "collision", "tasks"];
+        doc.deny_rest(ALSO)?;
         Ok((doc.robot, model))
     }
 

@@ -1,0 +1,653 @@
+//! `armgym bench env`: steps N reach environments with uniformly random actions on a chosen
+//! number of threads, prints a JSON summary per configuration on stdout (one object per
+//! line), and writes `results/bench/env.md`: the speed beside the thesis's and other
+//! implementations' figures, where one step's time goes, and the scripted proportional
+//! controller's success rate on every robot.
+//!
+//! Without `--preset` and `--swept` it runs the standard set: the thesis's IK settings and the
+//! fast preset, each without and with swept collision checks (8 samples). With either option it
+//! runs that one configuration. All draws are seeded.
+
+use crate::error::InputError;
+use crate::files::{robots_dir, write_atomic};
+use armgym_collision::{check_configuration, informed_ik, CollisionScratch, InformedIkOptions};
+use armgym_env::policy::{proportional, random_actions};
+use armgym_env::rayon::ThreadPoolBuilder;
+use armgym_env::{
+    EndReason, Env, EnvConfig, EnvSpec, IkConfig, IkPreset, StepBatch, VecEnv, ACTION_LEN,
+};
+use armgym_kinematics::{fk, ik, jacobian, singularity, JointVector, Pose};
+use nalgebra::{Translation3, Vector3};
+use rand::rngs::StdRng;
+use rand::SeedableRng;
+use std::fmt::Write as _;
+use std::hint::black_box;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// The six thesis robots: file stem and label.
+const ROBOTS: [(&str, &str); 6] = [
+    ("ur3", "UR3"),
+    ("irb120", "IRB 120"),
+    ("irb120_linear", "IRB 120 + linear axis"),
+    ("irb14000_left", "IRB 14000 L"),
+    ("irb14000_right", "IRB 14000 R"),
+    ("epson_ls3", "Epson LS3"),
+];
+
+/// Swept samples of the standard set's swept rows.
+const SUITE_SWEPT: usize = 8;
+
+/// Which IK preset.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PresetArg {
+    /// 5 waypoints, E < 1e-30 (the thesis).
+    Thesis,
+    /// 1 waypoint, E < 1e-20.
+    Fast,
+}
+
+impl PresetArg {
+    fn preset(self) -> IkPreset {
+        match self {
+            PresetArg::Thesis => IkPreset::Thesis,
+            PresetArg::Fast => IkPreset::Fast,
+        }
+    }
+}
+
+/// Arguments of `armgym bench env`.
+#[derive(clap::Args, Debug)]
+pub struct BenchEnvArgs {
+    /// Robot: a file stem in the robots directory (`ur3`, `irb120`, …) or a robot file path.
+    #[arg(long, default_value = "ur3")]
+    pub robot: String,
+    /// Task of the robot file (`e1`, `e2`).
+    #[arg(long = "env", default_value = "e1")]
+    pub task: String,
+    /// Environments stepped together.
+    #[arg(long, default_value_t = 256)]
+    pub envs: usize,
+    /// Environment steps in all (rounded up to a multiple of --envs).
+    #[arg(long, default_value_t = 1_000_000)]
+    pub steps: usize,
+    /// Threads (default: the machine's cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// IK preset of a single run (default: the standard set).
+    #[arg(long, value_enum)]
+    pub preset: Option<PresetArg>,
+    /// Swept collision samples per step of a single run (0 = off; default: the standard set).
+    #[arg(long)]
+    pub swept: Option<usize>,
+    /// Seed of the environments and the actions.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Targets per robot for the proportional-controller table (0: skip it).
+    #[arg(long, default_value_t = 200)]
+    pub controller_episodes: usize,
+    /// Where to write the Markdown report.
+    #[arg(long, default_value = "results/bench/env.md")]
+    pub out: PathBuf,
+    /// Directory holding the robot files. Default: `./robots`, else the checkout's.
+    #[arg(long)]
+    pub robots_dir: Option<PathBuf>,
+}
+
+/// One timed configuration's results.
+struct Run {
+    preset: IkPreset,
+    swept: usize,
+    steps: usize,
+    seconds: f64,
+    episodes: usize,
+    successes: usize,
+    length_sum: u64,
+    ik_steps: usize,
+    ik_iterations: u64,
+    swept_failures: usize,
+    reasons: [usize; EndReason::ALL.len()],
+}
+
+impl Run {
+    fn steps_per_second(&self) -> f64 {
+        self.steps as f64 / self.seconds
+    }
+    fn success_rate(&self) -> f64 {
+        self.successes as f64 / self.episodes.max(1) as f64
+    }
+    fn mean_length(&self) -> f64 {
+        self.length_sum as f64 / self.episodes.max(1) as f64
+    }
+    fn mean_iterations(&self) -> f64 {
+        self.ik_iterations as f64 / self.ik_steps.max(1) as f64
+    }
+}
+
+/// Where one step's time goes, one thread [µs per call].
+struct Breakdown {
+    problems: usize,
+    ik: f64,
+    informed: f64,
+    checks: f64,
+    svd: f64,
+    fk: f64,
+    step: f64,
+    iterations: f64,
+}
+
+/// One row of the controller table.
+struct ControllerRow {
+    label: &'static str,
+    task: String,
+    preset: IkPreset,
+    episodes: usize,
+    successes: usize,
+    success_steps: u64,
+    reasons: [usize; EndReason::ALL.len()],
+}
+
+fn load_average() -> Option<String> {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+}
+
+fn robot_path(dir: &Path, robot: &str) -> PathBuf {
+    if robot.ends_with(".toml") || robot.contains('/') {
+        PathBuf::from(robot)
+    } else {
+        dir.join(format!("{robot}.toml"))
+    }
+}
+
+fn config(task: &str, preset: IkPreset, swept: usize) -> EnvConfig {
+    EnvConfig {
+        ik: IkConfig::preset(preset),
+        swept_samples: swept,
+        ..EnvConfig::for_task(task)
+    }
+}
+
+fn load_spec(file: &Path, cfg: EnvConfig) -> Result<Arc<EnvSpec>, InputError> {
+    EnvSpec::load(file, cfg)
+        .map(Arc::new)
+        .map_err(|e| InputError(e.to_string()))
+}
+
+/// Runs the benchmark, prints one JSON object per configuration and writes the report.
+pub fn run(args: &BenchEnvArgs, out: &mut dyn Write) -> anyhow::Result<()> {
+    if args.envs == 0 || args.steps == 0 || args.threads == Some(0) {
+        return Err(InputError("--envs, --steps and --threads must be at least 1".into()).into());
+    }
+    let threads = args.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    let dir = robots_dir(args.robots_dir.as_deref());
+    let file = robot_path(&dir, &args.robot);
+    let configs: Vec<(IkPreset, usize)> = match (args.preset, args.swept) {
+        (None, None) => vec![
+            (IkPreset::Thesis, 0),
+            (IkPreset::Fast, 0),
+            (IkPreset::Thesis, SUITE_SWEPT),
+            (IkPreset::Fast, SUITE_SWEPT),
+        ],
+        (p, s) => vec![(
+            p.map_or(IkPreset::Thesis, PresetArg::preset),
+            s.unwrap_or(0),
+        )],
+    };
+    // Validate every configuration before timing any.
+    let specs: Vec<Arc<EnvSpec>> = configs
+        .iter()
+        .map(|&(p, s)| load_spec(&file, config(&args.task, p, s)))
+        .collect::<Result<_, _>>()?;
+    let pool = ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| anyhow::anyhow!("cannot start {threads} threads: {e}"))?;
+    let load_start = load_average();
+    let batch_steps = args.steps.div_ceil(args.envs);
+    let mut runs = Vec::new();
+    for spec in &specs {
+        let cfg = spec.config();
+        eprintln!(
+            "bench env: {} {}, {} preset, swept {} …",
+            spec.robot().name(),
+            cfg.task,
+            cfg.ik.preset.name(),
+            cfg.swept_samples
+        );
+        let run = pool.install(|| time_run(spec, args.envs, batch_steps, args.seed))?;
+        writeln!(out, "{}", json(&run, spec, args, threads, &load_start))?;
+        out.flush()?;
+        runs.push(run);
+    }
+    let load_end = load_average();
+    eprintln!("bench env: breakdown (one thread) …");
+    let breakdown = breakdown(&specs[0], args.seed, 20_000);
+    let mut controller = Vec::new();
+    if args.controller_episodes > 0 {
+        eprintln!("bench env: proportional controller on every robot …");
+        for (stem, label) in ROBOTS {
+            for task in ["e1", "e2"] {
+                for preset in [IkPreset::Thesis, IkPreset::Fast] {
+                    let spec =
+                        load_spec(&dir.join(format!("{stem}.toml")), config(task, preset, 0))?;
+                    controller.push(controller_row(
+                        &spec,
+                        label,
+                        args.controller_episodes,
+                        args.seed,
+                    ));
+                }
+            }
+        }
+    }
+    let report = render(
+        args,
+        &specs[0],
+        threads,
+        &runs,
+        &breakdown,
+        &controller,
+        (&load_start, &load_end),
+    );
+    write_atomic(&args.out, report.as_bytes())?;
+    eprintln!("bench env: wrote {}", args.out.display());
+    Ok(())
+}
+
+fn time_run(spec: &Arc<EnvSpec>, n: usize, batch_steps: usize, seed: u64) -> anyhow::Result<Run> {
+    let mut env = VecEnv::new(spec.clone(), n, seed);
+    let mut batch = StepBatch::new(n);
+    let mut actions = vec![0.0f32; n * ACTION_LEN];
+    let mut rng = StdRng::seed_from_u64(seed ^ 0x5eed_ac71);
+    let mut run = Run {
+        preset: spec.config().ik.preset,
+        swept: spec.config().swept_samples,
+        steps: n * batch_steps,
+        seconds: 0.0,
+        episodes: 0,
+        successes: 0,
+        length_sum: 0,
+        ik_steps: 0,
+        ik_iterations: 0,
+        swept_failures: 0,
+        reasons: [0; EndReason::ALL.len()],
+    };
+    // A short warm-up (thread pool, caches), not counted.
+    for _ in 0..batch_steps.min(20) {
+        random_actions(&mut rng, &mut actions);
+        env.step(&actions, &mut batch)?;
+    }
+    let mut env = VecEnv::new(spec.clone(), n, seed);
+    let t0 = Instant::now();
+    for _ in 0..batch_steps {
+        random_actions(&mut rng, &mut actions);
+        env.step(&actions, &mut batch)?;
+        for (k, info) in batch.info.iter().enumerate() {
+            if info.ik_iterations > 0 || info.truncation.is_some_and(is_ik_reason) {
+                run.ik_steps += 1;
+                run.ik_iterations += u64::from(info.ik_iterations);
+            }
+            if let Some(r) = info.end_reason(batch.terminated[k]) {
+                run.episodes += 1;
+                run.successes += usize::from(info.is_success);
+                run.length_sum += u64::from(info.episode_length);
+                run.reasons[r as usize] += 1;
+                run.swept_failures += usize::from(info.swept);
+            }
+        }
+    }
+    run.seconds = t0.elapsed().as_secs_f64();
+    Ok(run)
+}
+
+fn is_ik_reason(r: EndReason) -> bool {
+    !matches!(
+        r,
+        EndReason::OutsideSearch | EndReason::TimeLimit | EndReason::Success
+    )
+}
+
+fn json(
+    run: &Run,
+    spec: &EnvSpec,
+    args: &BenchEnvArgs,
+    threads: usize,
+    load: &Option<String>,
+) -> String {
+    let reasons: serde_json::Map<String, serde_json::Value> = EndReason::ALL
+        .iter()
+        .map(|r| (r.name().to_string(), run.reasons[*r as usize].into()))
+        .collect();
+    serde_json::json!({
+        "robot": spec.robot().name(),
+        "env": spec.config().task,
+        "envs": args.envs,
+        "threads": threads,
+        "preset": run.preset.name(),
+        "swept": run.swept,
+        "steps": run.steps,
+        "seconds": run.seconds,
+        "steps_per_second": run.steps_per_second(),
+        "episodes": run.episodes,
+        "success_rate": run.success_rate(),
+        "mean_episode_length": run.mean_length(),
+        "mean_ik_iterations": run.mean_iterations(),
+        "swept_failures": run.swept_failures,
+        "end_reasons": reasons,
+        "load_average": load,
+    })
+    .to_string()
+}
+
+/// Replays the IK problems of a random-action run on one thread and times the parts of a step.
+fn breakdown(spec: &Arc<EnvSpec>, seed: u64, steps: usize) -> Breakdown {
+    // Collect the problems (start joints, commanded pose) of the steps that solve IK.
+    let mut env = Env::new(spec.clone(), seed, 0);
+    let mut rng = StdRng::seed_from_u64(seed ^ 0xb7ea_6d0e);
+    let mut problems: Vec<(JointVector, Pose)> = Vec::with_capacity(steps);
+    let mut actions = Vec::with_capacity(steps);
+    let mut a = [0.0f32; ACTION_LEN];
+    for _ in 0..steps {
+        random_actions(&mut rng, &mut a);
+        let q = JointVector::from_slice(env.joints()).unwrap_or(JointVector::zeros(0));
+        let p = Vector3::from(env.position());
+        let mut cmd = p;
+        for i in 0..3 {
+            cmd[i] += f64::from(a[i].clamp(-1.0, 1.0)) * spec.config().step_size;
+        }
+        if spec.task().search.contains(&cmd) {
+            problems.push((
+                q,
+                Pose::from_parts(Translation3::from(cmd), *spec.home_rotation()),
+            ));
+        }
+        actions.push(a);
+        let s = env.step(a);
+        if s.terminated || s.truncated {
+            env.reset();
+        }
+    }
+    let robot = spec.robot();
+    let opts: InformedIkOptions = *spec.ik_options();
+    let mut scratch = CollisionScratch::default();
+    let per = |t: Instant, n: usize| t.elapsed().as_secs_f64() * 1e6 / n.max(1) as f64;
+    let mut iterations = 0usize;
+    let mut solved = Vec::with_capacity(problems.len());
+    let t = Instant::now();
+    for (q, target) in &problems {
+        if let Ok(r) = ik(robot, target, q, &opts.ik) {
+            iterations += r.iterations;
+            solved.push(r.q);
+        }
+    }
+    let t_ik = per(t, problems.len());
+    let t = Instant::now();
+    for (q, target) in &problems {
+        black_box(
+            informed_ik(
+                robot,
+                spec.model(),
+                spec.obstacles(),
+                target,
+                q,
+                &opts,
+                &mut scratch,
+            )
+            .ok(),
+        );
+    }
+    let t_informed = per(t, problems.len());
+    let t = Instant::now();
+    for q in &solved {
+        black_box(
+            check_configuration(
+                robot,
+                spec.model(),
+                spec.obstacles(),
+                q,
+                &opts,
+                &mut scratch,
+            )
+            .ok(),
+        );
+    }
+    let t_checks = per(t, solved.len());
+    let t = Instant::now();
+    for q in &solved {
+        if let Ok(j) = jacobian(robot, q) {
+            black_box(singularity(robot, &j));
+        }
+    }
+    let t_svd = per(t, solved.len());
+    let t = Instant::now();
+    for q in &solved {
+        black_box(fk(robot, q).ok());
+    }
+    let t_fk = per(t, solved.len());
+    let mut env = Env::new(spec.clone(), seed, 0);
+    let t = Instant::now();
+    for a in &actions {
+        let s = env.step(*a);
+        if s.terminated || s.truncated {
+            env.reset();
+        }
+    }
+    let t_step = per(t, actions.len());
+    Breakdown {
+        problems: problems.len(),
+        ik: t_ik,
+        informed: t_informed,
+        checks: t_checks,
+        svd: t_svd,
+        fk: t_fk,
+        step: t_step,
+        iterations: iterations as f64 / problems.len().max(1) as f64,
+    }
+}
+
+fn controller_row(
+    spec: &Arc<EnvSpec>,
+    label: &'static str,
+    episodes: usize,
+    seed: u64,
+) -> ControllerRow {
+    let mut row = ControllerRow {
+        label,
+        task: spec.config().task.clone(),
+        preset: spec.config().ik.preset,
+        episodes,
+        successes: 0,
+        success_steps: 0,
+        reasons: [0; EndReason::ALL.len()],
+    };
+    let mut env = Env::new(spec.clone(), seed, 0);
+    for _ in 0..episodes {
+        let mut obs = env.reset();
+        loop {
+            let s = env.step(proportional(spec, &obs));
+            obs = s.obs;
+            if let Some(r) = s.info.end_reason(s.terminated) {
+                row.reasons[r as usize] += 1;
+                if r == EndReason::Success {
+                    row.successes += 1;
+                    row.success_steps += u64::from(s.info.episode_length);
+                }
+                break;
+            }
+        }
+    }
+    row
+}
+
+fn reasons_text(reasons: &[usize; EndReason::ALL.len()]) -> String {
+    let parts: Vec<String> = EndReason::ALL
+        .iter()
+        .filter(|r| reasons[**r as usize] > 0)
+        .map(|r| format!("{} {}", r.name(), reasons[*r as usize]))
+        .collect();
+    parts.join(", ")
+}
+
+fn render(
+    args: &BenchEnvArgs,
+    spec: &EnvSpec,
+    threads: usize,
+    runs: &[Run],
+    b: &Breakdown,
+    controller: &[ControllerRow],
+    (load_start, load_end): (&Option<String>, &Option<String>),
+) -> String {
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    let na = || "n/a".to_string();
+    let mut s = String::new();
+    let _ = writeln!(s, "# Environment benchmark (issue 4)\n");
+    let _ = writeln!(
+        s,
+        "Command: `armgym bench env --robot {} --env {} --envs {} --steps {} --threads {threads}{}{} \
+         --seed {}` (uniformly random actions, seeded; one JSON line per configuration on \
+         stdout). Machine: {cores} cores; load average (1, 5, 15 min) {} at the start, {} at the \
+         end of the timed runs. The machine is shared with other builds: figures are lower bounds \
+         when the load is above 0.\n",
+        args.robot,
+        args.task,
+        args.envs,
+        args.steps,
+        args.preset
+            .map(|p| format!(" --preset {}", p.preset().name()))
+            .unwrap_or_default(),
+        args.swept.map(|k| format!(" --swept {k}")).unwrap_or_default(),
+        args.seed,
+        load_start.clone().unwrap_or_else(na),
+        load_end.clone().unwrap_or_else(na),
+    );
+    let _ = writeln!(
+        s,
+        "## Speed: {} {}, {} environments, {threads} threads\n",
+        spec.robot().name(),
+        spec.config().task,
+        args.envs
+    );
+    let _ = writeln!(
+        s,
+        "IK presets: thesis = LM, 5 waypoints, 100 iterations, E < 1e-30; fast = 1 waypoint, \
+         E < 1e-20; both reject singular (σ_min < 1e-10), self-colliding and obstacle-touching \
+         solutions. Swept = collisions also checked at that many equally spaced times inside \
+         each step's quintic joint motion. Episodes end by leaving the Search box most of the \
+         time under random actions, so about one step in ten solves no IK.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| configuration | steps/s | µs per step and thread | episodes | success | mean length | mean LM iterations per solved step | end reasons |"
+    );
+    let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---:|---|");
+    for r in runs {
+        let _ = writeln!(
+            s,
+            "| {} preset{} | {:.0} | {:.2} | {} | {:.2} % | {:.2} | {:.1} | {} |",
+            r.preset.name(),
+            if r.swept > 0 {
+                format!(", swept {}", r.swept)
+            } else {
+                String::new()
+            },
+            r.steps_per_second(),
+            threads as f64 * 1e6 / r.steps_per_second(),
+            r.episodes,
+            100.0 * r.success_rate(),
+            r.mean_length(),
+            r.mean_iterations(),
+            reasons_text(&r.reasons)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nFor scale (figures from issue 4 and THESIS_CODE.md, measured elsewhere or on this \
+         machine as stated there):\n"
+    );
+    let _ = writeln!(s, "| implementation | steps/s |");
+    let _ = writeln!(s, "|---|---:|");
+    let _ = writeln!(
+        s,
+        "| the thesis's PyBullet gym (101 physics ticks with a sleep per action; a 100 000-step run took 5–7 h) | ≈ 4–6 |"
+    );
+    let _ = writeln!(
+        s,
+        "| numpy reimplementation of E1 UR3, these IK settings, no collision model (24.6 LM iterations per step, 2.1–2.5 ms per step) | ≈ 450 |"
+    );
+    let _ = writeln!(
+        s,
+        "| Gymnasium-Robotics FetchReach (per CPU-second) | ≈ 1 300 |"
+    );
+    let _ = writeln!(s, "| PyBullet PandaReach (panda-gym) | ≈ 870 |");
+    let _ = writeln!(
+        s,
+        "\n## Where a step's time goes (one thread, {} {}, thesis configuration of the first row)\n\n\
+         The IK problems (start joints, commanded pose) of {} random-action steps that stayed in \
+         the Search box, replayed one by one; \"whole step\" replays the same actions through \
+         the environment (including the steps that leave the box and the resets).\n",
+        spec.robot().name(),
+        spec.config().task,
+        b.problems
+    );
+    let _ = writeln!(s, "| part | µs per call |");
+    let _ = writeln!(s, "|---|---:|");
+    let _ = writeln!(
+        s,
+        "| LM solve alone (waypoints, {:.1} iterations on average) | {:.2} |",
+        b.iterations, b.ik
+    );
+    let _ = writeln!(
+        s,
+        "| informed IK (solve + checks of the solution) | {:.2} |",
+        b.informed
+    );
+    let _ = writeln!(
+        s,
+        "| checks alone: link frames, Jacobian, singularity bound, box placement, self-collision pairs, obstacle | {:.2} |",
+        b.checks
+    );
+    let _ = writeln!(
+        s,
+        "| for comparison: a full SVD of J (what the Cholesky singularity bound avoids) | {:.2} |",
+        b.svd
+    );
+    let _ = writeln!(s, "| FK of the new joints (observation) | {:.3} |", b.fk);
+    let _ = writeln!(s, "| whole environment step | {:.2} |", b.step);
+    if !controller.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n## Scripted proportional controller, every robot\n\n\
+             a = clip((p_d − p) / step, −1, 1) from each episode's observation, {} random \
+             targets per row (seed {}), default configuration with the preset named. The issue's \
+             numpy version of E1 UR3 reached 100 % of 200 targets in 4.8 steps on average.\n",
+            args.controller_episodes, args.seed
+        );
+        let _ = writeln!(
+            s,
+            "| robot | task | IK preset | targets | success | mean steps to success | end reasons |"
+        );
+        let _ = writeln!(s, "|---|---|---|---:|---:|---:|---|");
+        for r in controller {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {:.1} % | {:.2} | {} |",
+                r.label,
+                r.task.to_uppercase(),
+                r.preset.name(),
+                r.episodes,
+                100.0 * r.successes as f64 / r.episodes.max(1) as f64,
+                r.success_steps as f64 / r.successes.max(1) as f64,
+                reasons_text(&r.reasons)
+            );
+        }
+    }
+    s
+}
