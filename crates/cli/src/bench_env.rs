@@ -229,7 +229,7 @@ pub fn run(args: &BenchEnvArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     }
     let load_end = load_average();
     eprintln!("bench env: breakdown (one thread) …");
-    let breakdown = breakdown(&specs[0], args.seed, 20_000);
+    let breakdown = breakdown(&specs[0], args.seed, args.steps.min(20_000));
     let mut controller = Vec::new();
     if args.controller_episodes > 0 {
         eprintln!("bench env: proportional controller on every robot …");

@@ -265,12 +265,7 @@ fn invalid(file: &Path, key: String, expected: String) -> EnvError {
     }
 }
 
-fn task_of_spec(
-    robot: &Robot,
-    file: &Path,
-    name: &str,
-    spec: TaskSpec,
-) -> Result<Task, EnvError> {
+fn task_of_spec(robot: &Robot, file: &Path, name: &str, spec: TaskSpec) -> Result<Task, EnvError> {
     let key = |k: &str| format!("tasks.{name}.{k}");
     let Some(home) = robot.home(&spec.home).copied() else {
         let names: Vec<&str> = robot.homes().iter().map(|(n, _)| n.as_str()).collect();

@@ -1,0 +1,423 @@
+//! One environment's step: the reward formulas, every end reason from a constructed case,
+//! the observation (FK of the new joints, mean velocity), the held orientation, normalisation.
+
+mod common;
+
+use armgym_collision::Obstacle;
+use armgym_env::policy::{proportional, random_actions};
+use armgym_env::{EndReason, Env, EnvConfig, EnvSpec, JointProfile, RewardKind, OBS_LEN};
+use armgym_kinematics::fk;
+use common::{custom, spec};
+use nalgebra::Vector3;
+use rand::rngs::StdRng;
+use rand::SeedableRng;
+use std::sync::Arc;
+
+/// A UR3 configuration (found by a seeded search) from which a 4 cm step along +y, with the
+/// orientation held, ends in self-collision.
+const UR3_NEAR_SELF_COLLISION: [f64; 6] = [
+    -2.101057647887275,
+    0.20566031693975173,
+    1.768228286331393,
+    -1.035956908540863,
+    -2.873537248801325,
+    -1.1461618607601276,
+];
+
+/// A UR3 configuration from which a 4 cm step along −x ends collision-free, but the straight
+/// joint-space motion there passes through a self-collision.
+const UR3_SWEEPS_THROUGH_COLLISION: [f64; 6] = [
+    -2.0235993597372683,
+    3.055860203634735,
+    2.0731299544870385,
+    -0.5674592861686611,
+    -2.752208903381581,
+    0.7630147712783626,
+];
+
+fn v3(a: [f64; 3]) -> Vector3<f64> {
+    Vector3::from(a)
+}
+
+#[test]
+fn rewards_equal_the_formulas() {
+    // Constructed states: the home, with the target and obstacle at known offsets.
+    let s1 = spec("ur3", EnvConfig::default());
+    let mut env = Env::new(s1.clone(), 0, 0);
+    let home = s1.task().home;
+    let p = s1.home_position();
+    let goal = p + Vector3::new(0.03, 0.04, 0.0);
+    env.set_state(&home, goal.into(), 0)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let step = env.step([0.0; 3]);
+    assert!((step.reward as f64 + 0.05).abs() < 1e-7, "E1 = -d = -0.05");
+    assert!((step.info.distance - 0.05).abs() < 1e-12);
+    assert!(!step.terminated && !step.truncated);
+
+    let s2 = spec("ur3", EnvConfig::for_task("e2"));
+    let mut env = Env::new(s2.clone(), 0, 0);
+    let p = s2.home_position();
+    let po = v3([0.325, -0.10, 0.20]);
+    let goal = p + Vector3::new(0.0, 0.0, -0.1);
+    env.set_state(&s2.task().home, goal.into(), 0)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let step = env.step([0.0; 3]);
+    let want = -(0.1 + 0.01 / (1.0 + (p - po).norm()));
+    assert!(
+        (step.reward as f64 - want).abs() < 1e-7,
+        "{} vs {want}",
+        step.reward
+    );
+    assert_eq!(s2.reward(&p, &goal), want);
+
+    // Random rollouts: every step's reward is the formula at the reached position, and the
+    // batch compute_reward of the observation's goals gives the same value.
+    for (s, kind) in [(s1, RewardKind::E1), (s2, RewardKind::E2)] {
+        assert_eq!(s.reward_kind(), kind);
+        let mut env = Env::new(s.clone(), 5, 0);
+        let mut rng = StdRng::seed_from_u64(5);
+        let mut a = [0.0f32; 3];
+        let (mut ach, mut des, mut rew) = (Vec::new(), Vec::new(), Vec::new());
+        for _ in 0..300 {
+            random_actions(&mut rng, &mut a);
+            let st = env.step(a);
+            let p = v3(env.position());
+            let g = v3(env.goal());
+            let d = (p - g).norm();
+            let want = match kind {
+                RewardKind::E1 => -d,
+                RewardKind::E2 => -(d + 0.01 / (1.0 + (p - po).norm())),
+            };
+            assert!((f64::from(st.reward) - want).abs() < 1e-6);
+            assert_eq!(st.info.is_success, d < 0.01);
+            ach.extend_from_slice(&st.obs[6..9]);
+            des.extend_from_slice(&st.obs[9..12]);
+            rew.push(st.reward);
+            if st.terminated || st.truncated {
+                env.reset();
+            }
+        }
+        let mut out = vec![0.0f32; rew.len()];
+        s.compute_reward(&ach, &des, &mut out)
+            .unwrap_or_else(|e| panic!("{e}"));
+        for (a, b) in out.iter().zip(&rew) {
+            assert!((a - b).abs() < 1e-6, "{a} vs {b}");
+        }
+        // Relabelled goals: the achieved goal as desired gives −0 (E1) or the bare penalty.
+        s.compute_reward(&ach, &ach, &mut out)
+            .unwrap_or_else(|e| panic!("{e}"));
+        for (r, x) in out.iter().zip(ach.chunks_exact(3)) {
+            let pen = match kind {
+                RewardKind::E1 => 0.0,
+                RewardKind::E2 => 0.01 / (1.0 + (s.decode_position(x) - po).norm()),
+            };
+            assert!((f64::from(*r) + pen).abs() < 1e-7);
+        }
+        assert!(s.compute_reward(&ach[..3], &des, &mut out).is_err());
+    }
+}
+
+#[test]
+fn leaving_the_search_box_truncates_without_moving() {
+    let s = spec("ur3", EnvConfig::default());
+    let mut env = Env::new(s.clone(), 0, 0);
+    let q0 = env.joints().to_vec();
+    let p0 = env.position();
+    // The home is at z = 0.28, the box top at 0.32: a full step up leaves it.
+    let st = env.step([0.0, 0.0, 1.0]);
+    assert!(st.truncated && !st.terminated);
+    assert_eq!(st.info.truncation, Some(EndReason::OutsideSearch));
+    assert_eq!(st.info.ik_iterations, 0);
+    assert_eq!(env.joints(), &q0[..]);
+    assert_eq!(env.position(), p0);
+    assert_eq!(&st.obs[3..6], &[0.0; 3], "no motion, no velocity");
+    // Half a step stays inside (actions are clipped: 7 is 1).
+    let mut env = Env::new(s.clone(), 0, 0);
+    let st = env.step([0.0, 0.0, 0.5]);
+    assert_eq!(st.info.truncation, None);
+    assert!((env.position()[2] - (p0[2] + 0.02)).abs() < 1e-12);
+    let st = env.step([0.0, 0.0, 7.0]);
+    assert_eq!(st.info.truncation, Some(EndReason::OutsideSearch));
+}
+
+#[test]
+fn success_terminates_and_can_be_switched_off() {
+    for terminate in [true, false] {
+        let cfg = EnvConfig {
+            terminate_on_success: terminate,
+            ..EnvConfig::default()
+        };
+        let s = spec("ur3", cfg);
+        let mut env = Env::new(s.clone(), 0, 0);
+        let p = s.home_position();
+        let obs = env.reset_with_target((p + Vector3::new(0.02, -0.03, -0.035)).into());
+        let st = env.step(proportional(&s, &obs));
+        assert!(st.info.is_success, "{:?}", st.info);
+        // The command is the target up to the f32 rounding of the observation and action.
+        assert!(st.info.distance < 1e-6, "{}", st.info.distance);
+        assert_eq!(st.terminated, terminate);
+        assert!(!st.truncated);
+        assert_eq!(
+            st.info.end_reason(st.terminated),
+            terminate.then_some(EndReason::Success)
+        );
+    }
+}
+
+#[test]
+fn the_time_limit_truncates_at_max_steps() {
+    let s = spec("ur3", EnvConfig::default());
+    let mut env = Env::new(s.clone(), 0, 0);
+    env.reset_with_target([0.3, 0.0, 0.1]);
+    for k in 1..=100 {
+        let st = env.step([0.0; 3]);
+        assert_eq!(st.info.episode_length, k);
+        assert!(!st.terminated);
+        if k < 100 {
+            assert!(!st.truncated, "step {k}");
+        } else {
+            assert_eq!(st.info.truncation, Some(EndReason::TimeLimit));
+        }
+    }
+    // Configurable, and a constructed step count works too.
+    let s = spec(
+        "ur3",
+        EnvConfig {
+            max_steps: 7,
+            ..EnvConfig::default()
+        },
+    );
+    let mut env = Env::new(s.clone(), 0, 0);
+    env.set_state(&s.task().home, [0.3, 0.0, 0.1], 6)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        env.step([0.0; 3]).info.truncation,
+        Some(EndReason::TimeLimit)
+    );
+}
+
+#[test]
+fn self_collision_truncates_after_moving() {
+    let s = custom(
+        "ur3",
+        &UR3_NEAR_SELF_COLLISION,
+        1.0,
+        None,
+        EnvConfig::default(),
+    );
+    let mut env = Env::new(s, 0, 0);
+    let st = env.step([0.0, 1.0, 0.0]);
+    assert_eq!(st.info.truncation, Some(EndReason::SelfCollision));
+    assert!(st.truncated && !st.terminated);
+    // The joints moved to the IK result although it was rejected (as the thesis does).
+    assert_ne!(env.joints(), &UR3_NEAR_SELF_COLLISION[..]);
+    assert!(st.info.ik_iterations > 0);
+}
+
+#[test]
+fn swept_checks_catch_collisions_along_the_motion() {
+    let q = UR3_SWEEPS_THROUGH_COLLISION;
+    // The thesis checks the end only: this step is accepted.
+    let s = custom("ur3", &q, 1.0, None, EnvConfig::default());
+    let st = Env::new(s, 0, 0).step([-1.0, 0.0, 0.0]);
+    assert_eq!(st.info.truncation, None);
+    for profile in [JointProfile::Quintic, JointProfile::Trapezoidal] {
+        let cfg = EnvConfig {
+            swept_samples: 8,
+            profile,
+            ..EnvConfig::default()
+        };
+        let s = custom("ur3", &q, 1.0, None, cfg);
+        let f = s.sweep_fractions();
+        assert_eq!(f.len(), 8);
+        assert!(f
+            .windows(2)
+            .all(|w| 0.0 < w[0] && w[0] < w[1] && w[1] < 1.0));
+        // Both profiles are symmetric rest-to-rest motions: the middle sample is halfway.
+        assert!((f[3] + f[4] - 1.0).abs() < 1e-12, "{f:?}");
+        let mut env = Env::new(s, 0, 0);
+        let st = env.step([-1.0, 0.0, 0.0]);
+        assert_eq!(
+            st.info.truncation,
+            Some(EndReason::SelfCollision),
+            "{profile:?}"
+        );
+        assert!(st.info.swept);
+    }
+}
+
+#[test]
+fn the_obstacle_truncates() {
+    // E2 as shipped: drive straight down through the obstacle to a target below it.
+    let s = spec("ur3", EnvConfig::for_task("e2"));
+    let drive = |goal: [f64; 3]| {
+        let mut env = Env::new(s.clone(), 0, 0);
+        let mut obs = env.reset_with_target(goal);
+        for _ in 0..10 {
+            let st = env.step(proportional(&s, &obs));
+            obs = st.obs;
+            if st.truncated || st.terminated {
+                return st;
+            }
+        }
+        panic!("no end");
+    };
+    let st = drive([0.325, -0.10, 0.10]);
+    assert_eq!(st.info.truncation, Some(EndReason::Obstacle));
+    assert!(!st.terminated);
+    // A target at the obstacle's centre is reached in the step that hits the obstacle: both
+    // flags are set, as in the thesis's code (success counts: it ends as a success).
+    let st = drive([0.325, -0.10, 0.20]);
+    assert!(st.terminated && st.truncated && st.info.is_success);
+    assert_eq!(st.info.truncation, Some(EndReason::Obstacle));
+    assert_eq!(st.info.end_reason(st.terminated), Some(EndReason::Success));
+    // A constructed obstacle one step ahead of the home, on an E1 geometry.
+    let e1 = spec("ur3", EnvConfig::default());
+    let p = e1.home_position();
+    let o = Obstacle::Sphere {
+        center: p + Vector3::new(-0.04, 0.0, 0.0),
+        radius: 0.005,
+    };
+    let s = custom("ur3", &e1.task().home, 1.0, Some(o), EnvConfig::default());
+    assert_eq!(s.reward_kind(), RewardKind::E2);
+    let st = Env::new(s, 0, 0).step([-1.0, 0.0, 0.0]);
+    assert_eq!(st.info.truncation, Some(EndReason::Obstacle));
+}
+
+#[test]
+fn a_singular_solution_truncates() {
+    // Epson SCARA with the arm straight (q2 = 0): a pure z step moves only the quill, so the
+    // solution stays exactly singular (σ_min ≈ 1e-17).
+    let home = [0.5, 0.0, 0.05, 0.3];
+    let s = custom("epson_ls3", &home, 1.0, None, EnvConfig::default());
+    let mut env = Env::new(s, 0, 0);
+    let st = env.step([0.0, 0.0, -1.0]);
+    assert_eq!(st.info.truncation, Some(EndReason::Singular));
+    assert!(
+        (env.joints()[2] - 0.09).abs() < 1e-12,
+        "the quill moved 4 cm"
+    );
+}
+
+#[test]
+fn solver_failures_truncate_with_their_reason() {
+    // Straight arm pushed outwards: out of reach.
+    let s = custom(
+        "epson_ls3",
+        &[0.5, 0.0, 0.05, 0.3],
+        1.0,
+        None,
+        EnvConfig::default(),
+    );
+    let st = Env::new(s, 0, 0).step([1.0, 0.0, 0.0]);
+    assert_eq!(st.info.truncation, Some(EndReason::NotConverged));
+    assert_eq!(st.info.ik_iterations, 100);
+    // Quill at its upper limit (q3 = 0) pushed up: the limit blocks the solver.
+    let s = custom(
+        "epson_ls3",
+        &[0.5, 1.0, 0.0, 0.3],
+        1.0,
+        None,
+        EnvConfig::default(),
+    );
+    let st = Env::new(s, 0, 0).step([0.0, 0.0, 1.0]);
+    assert_eq!(st.info.truncation, Some(EndReason::JointLimit));
+    // A NaN action: nothing to solve, no motion.
+    let s = spec("ur3", EnvConfig::default());
+    let mut env = Env::new(s, 0, 0);
+    let q0 = env.joints().to_vec();
+    let st = env.step([f32::NAN, 0.0, 0.0]);
+    assert_eq!(st.info.truncation, Some(EndReason::Numerical));
+    assert_eq!(env.joints(), &q0[..]);
+}
+
+#[test]
+fn observations_come_from_fk_of_the_new_joints() {
+    let s = spec("irb120", EnvConfig::default());
+    let mut env = Env::new(s.clone(), 3, 0);
+    let rot = *s.home_rotation();
+    let mut rng = StdRng::seed_from_u64(9);
+    let mut a = [0.0f32; 3];
+    for _ in 0..200 {
+        let p0 = v3(env.position());
+        random_actions(&mut rng, &mut a);
+        let st = env.step(a);
+        let pose = fk(s.robot(), env.joints()).unwrap_or_else(|e| panic!("{e}"));
+        let p = pose.translation.vector;
+        assert_eq!(v3(env.position()), p);
+        for i in 0..3 {
+            assert_eq!(st.obs[i], p[i] as f32);
+            assert_eq!(st.obs[6 + i], p[i] as f32, "achieved goal = position");
+            assert_eq!(st.obs[9 + i], env.goal()[i] as f32);
+            let v = (p[i] - p0[i]) / 0.1;
+            assert!((f64::from(st.obs[3 + i]) - v).abs() < 1e-5, "mean velocity");
+        }
+        if st.info.truncation.is_none() {
+            // Accepted steps reach the command and hold the home orientation.
+            let cmd = p0 + v3(a.map(|x| f64::from(x.clamp(-1.0, 1.0)))) * 0.04;
+            assert!((p - cmd).norm() < 1e-12, "{}", (p - cmd).norm());
+            assert!((pose.rotation.matrix() - rot.matrix()).amax() < 1e-12);
+        }
+        if st.terminated || st.truncated {
+            env.reset();
+        }
+    }
+}
+
+#[test]
+fn normalised_observations_decode_to_the_same_episode() {
+    let raw = spec("ur3", EnvConfig::for_task("e2"));
+    let norm = spec(
+        "ur3",
+        EnvConfig {
+            normalize_observations: true,
+            ..EnvConfig::for_task("e2")
+        },
+    );
+    let mut a_env = Env::new(raw.clone(), 4, 1);
+    let mut b_env = Env::new(Arc::clone(&norm), 4, 1);
+    let mut rng = StdRng::seed_from_u64(4);
+    let mut a = [0.0f32; 3];
+    for _ in 0..300 {
+        random_actions(&mut rng, &mut a);
+        let x = a_env.step(a);
+        let y = b_env.step(a);
+        assert_eq!(x.reward, y.reward);
+        assert_eq!(x.info, y.info);
+        // Inside the Search box every position and goal lies in [−1, 1].
+        assert!(
+            y.obs[6..12].iter().all(|v| v.abs() <= 1.0 + 1e-6),
+            "{:?}",
+            y.obs
+        );
+        assert!(y.obs[3..6].iter().all(|v| v.abs() <= 1.0 + 1e-3));
+        let p = norm.decode_position(&y.obs[6..9]);
+        assert!((p - v3(a_env.position())).norm() < 1e-6);
+        let mut r = [0.0f32];
+        norm.compute_reward(&y.obs[6..9], &y.obs[9..12], &mut r)
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!((r[0] - y.reward).abs() < 1e-6);
+        let (pa, pb) = (proportional(&raw, &x.obs), proportional(&norm, &y.obs));
+        assert!(pa.iter().zip(&pb).all(|(u, v)| (u - v).abs() < 1e-5));
+        if x.terminated || x.truncated {
+            a_env.reset();
+            b_env.reset();
+        }
+    }
+    assert_eq!(OBS_LEN, 12);
+}
+
+#[test]
+fn a_task_without_obstacle_rejects_the_e2_reward_in_code_too() {
+    let s = spec("ur3", EnvConfig::default());
+    let r = EnvSpec::new(
+        s.robot().clone(),
+        s.model().clone(),
+        s.task().clone(),
+        EnvConfig {
+            reward: Some(RewardKind::E2),
+            ..EnvConfig::default()
+        },
+    );
+    assert!(r.is_err());
+}
