@@ -65,14 +65,23 @@
 
 #![warn(missing_docs)]
 
+pub mod actor;
+pub mod critic;
 pub mod error;
+pub mod gaussian;
+pub mod mlp;
+pub mod polyak;
 pub mod record;
 pub mod rng;
+pub mod temperature;
 pub mod tensors;
 pub mod vec_env;
 
 pub use error::{Result, RlError};
+pub use mlp::{Activation, NetArch};
+pub use polyak::polyak_update;
 pub use rng::{rng_from_seed, AgentRng, RngState};
+pub use temperature::EntCoef;
 pub use vec_env::{EnvSpec, GoalObs, StepBuffers, VecEnv};
 
 /// Re-export of the Burn version this crate is built on.
