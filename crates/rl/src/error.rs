@@ -54,3 +54,16 @@ pub enum RlError {
 
 /// Shorthand for results of this crate.
 pub type Result<T> = std::result::Result<T, RlError>;
+
+/// Checks that `got` equals `expected`, naming the argument otherwise.
+pub(crate) fn check_len(what: &'static str, expected: usize, got: usize) -> Result<()> {
+    if expected == got {
+        Ok(())
+    } else {
+        Err(RlError::Shape {
+            what,
+            expected,
+            got,
+        })
+    }
+}
