@@ -66,27 +66,42 @@
 #![warn(missing_docs)]
 
 pub mod actor;
+mod actor_critic;
+pub mod algorithm;
 pub mod critic;
+pub mod ddpg;
 pub mod error;
 pub mod gaussian;
 pub mod her;
 pub mod mlp;
+pub mod noise;
 pub mod polyak;
 pub mod record;
 pub mod replay;
 pub mod rng;
+pub mod sac;
+pub mod td3;
 pub mod temperature;
 pub mod tensors;
 pub mod vec_env;
 
+pub use algorithm::{Agent, AgentState, Losses, OffPolicyAlgorithm, Schedule, TrainFreq};
+pub use ddpg::{Ddpg, DdpgConfig};
 pub use error::{Result, RlError};
 pub use her::{GoalSelection, HerConfig, HerSampler};
 pub use mlp::{Activation, NetArch};
 pub use polyak::polyak_update;
 pub use replay::{Batch, ReplayBuffer};
 pub use rng::{rng_from_seed, AgentRng, RngState};
+pub use sac::{Sac, SacConfig};
+pub use td3::{Td3, Td3Config};
 pub use temperature::EntCoef;
 pub use vec_env::{EnvSpec, GoalObs, StepBuffers, VecEnv};
 
 /// Re-export of the Burn version this crate is built on.
 pub use burn;
+
+/// The default training device: Burn's pure-Rust CPU backend.
+pub fn default_device() -> burn::tensor::Device {
+    burn::tensor::Device::flex()
+}

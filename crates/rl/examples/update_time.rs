@@ -1,0 +1,72 @@
+//! Wall-clock time of one update at the thesis's settings (THESIS_CODE §2.1: batch 256,
+//! `[256, 256, 256]` ReLU, two critics for TD3 and SAC) for the reaching task's sizes
+//! (flat observation 12 = achieved 3 + desired 3 + observation 6; action 3), on Burn's Flex CPU
+//! backend.
+//!
+//! ```sh
+//! cargo run --release -p armgym-rl --example update_time [-- UPDATES]
+//! ```
+
+use std::time::Instant;
+
+use armgym_rl::noise::fill_uniform;
+use armgym_rl::{
+    default_device, rng_from_seed, Batch, Ddpg, DdpgConfig, OffPolicyAlgorithm, Sac, SacConfig,
+    Td3, Td3Config,
+};
+
+const OBS: usize = 12;
+const ACT: usize = 3;
+
+fn random_batch(len: usize) -> Batch {
+    let mut batch = Batch::new(len, OBS, ACT);
+    let mut rng = rng_from_seed(0);
+    fill_uniform(&mut rng, &mut batch.obs);
+    fill_uniform(&mut rng, &mut batch.next_obs);
+    fill_uniform(&mut rng, &mut batch.actions);
+    fill_uniform(&mut rng, &mut batch.rewards);
+    batch
+}
+
+/// Nanoseconds this thread has spent on a CPU (Linux `schedstat`), if readable: unlike wall
+/// time, it does not count the time other processes held the cores.
+fn cpu_ns() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    text.split_whitespace().next()?.parse().ok()
+}
+
+fn time(agent: &mut dyn OffPolicyAlgorithm, updates: usize) {
+    let batch = random_batch(agent.schedule().batch_size);
+    for _ in 0..10 {
+        agent.update(&batch).expect("finite");
+    }
+    let (start, cpu_start) = (Instant::now(), cpu_ns());
+    for _ in 0..updates {
+        agent.update(&batch).expect("finite");
+    }
+    let wall = start.elapsed().as_secs_f64() / updates as f64;
+    let cpu = match (cpu_start, cpu_ns()) {
+        (Some(a), Some(b)) => format!("{:7.3} ms on CPU", (b - a) as f64 / updates as f64 / 1e6),
+        _ => "CPU time unavailable".into(),
+    };
+    println!(
+        "{:<5} batch {} : {:7.3} ms wall, {cpu} per update (mean of {updates})",
+        agent.name(),
+        batch.len,
+        wall * 1e3
+    );
+}
+
+fn main() {
+    let updates = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(200);
+    let device = default_device();
+    let mut td3 = Td3::new(Td3Config::thesis(), OBS, ACT, 0, &device).expect("valid");
+    time(&mut td3, updates);
+    let mut ddpg = Ddpg::new(DdpgConfig::thesis(), OBS, ACT, 0, &device).expect("valid");
+    time(&mut ddpg, updates);
+    let mut sac = Sac::new(SacConfig::thesis(), OBS, ACT, 0, &device).expect("valid");
+    time(&mut sac, updates);
+}

@@ -1,0 +1,103 @@
+//! The networks DDPG and TD3 share: a deterministic actor and `n` critics, their target copies
+//! and one Adam optimizer for each trained module.
+
+use std::path::Path;
+
+use burn::module::Module;
+use burn::optim::{AdamConfig, ModuleOptimizer};
+use burn::tensor::Device;
+
+use crate::actor::Actor;
+use crate::critic::Critic;
+use crate::error::Result;
+use crate::mlp::NetArch;
+use crate::record::{load_module, load_optimizer, save_module, save_optimizer};
+use crate::rng::AgentRng;
+use crate::tensors::{matrix, write_into};
+
+/// Adam as PyTorch configures it by default (β = (0.9, 0.999), ε as given; PyTorch: 1e-8).
+pub(crate) fn adam(epsilon: f64) -> ModuleOptimizer {
+    AdamConfig::new().with_epsilon(epsilon as f32).init()
+}
+
+/// Actor, critics, their targets and optimizers.
+pub(crate) struct DeterministicNets {
+    /// Autodiff device the trained modules live on.
+    pub device: Device,
+    /// The same device without autodiff: targets and acting.
+    pub inner: Device,
+    pub actor: Actor,
+    pub actor_target: Actor,
+    pub critic: Critic,
+    pub critic_target: Critic,
+    pub actor_optim: ModuleOptimizer,
+    pub critic_optim: ModuleOptimizer,
+}
+
+impl DeterministicNets {
+    /// Fresh networks (targets equal to the online networks) on `device`.
+    pub fn new(
+        obs_dim: usize,
+        act_dim: usize,
+        n_critics: usize,
+        arch: &NetArch,
+        adam_epsilon: f64,
+        device: &Device,
+        rng: &mut AgentRng,
+    ) -> Self {
+        let inner = device.clone().without_autodiff();
+        let device = device.clone().autodiff();
+        let actor = Actor::new(obs_dim, act_dim, arch, &device, rng);
+        let critic = Critic::new(obs_dim, act_dim, n_critics, arch, &device, rng);
+        Self {
+            actor_target: actor.valid(),
+            critic_target: critic.valid(),
+            actor,
+            critic,
+            actor_optim: adam(adam_epsilon),
+            critic_optim: adam(adam_epsilon),
+            device,
+            inner,
+        }
+    }
+
+    /// `μ(s)` for a batch of flat observations, without autodiff, into `out`.
+    pub fn act(
+        &self,
+        obs: &[f32],
+        rows: usize,
+        obs_dim: usize,
+        clip: Option<f64>,
+        out: &mut [f32],
+    ) {
+        let mut x = matrix(obs, rows, obs_dim, &self.inner);
+        if let Some(c) = clip {
+            x = x.clamp(-c as f32, c as f32);
+        }
+        write_into(self.actor.valid().forward(x), out);
+    }
+
+    /// Writes the six `.bpk` files into `dir`.
+    pub fn save(&self, dir: &Path) -> Result<()> {
+        save_module(&self.actor, &dir.join("actor.bpk"))?;
+        save_module(&self.actor_target, &dir.join("actor_target.bpk"))?;
+        save_module(&self.critic, &dir.join("critic.bpk"))?;
+        save_module(&self.critic_target, &dir.join("critic_target.bpk"))?;
+        save_optimizer(&self.actor_optim, &dir.join("actor_optimizer.bpk"))?;
+        save_optimizer(&self.critic_optim, &dir.join("critic_optimizer.bpk"))
+    }
+
+    /// Reads the files [`DeterministicNets::save`] wrote.
+    pub fn load(&mut self, dir: &Path) -> Result<()> {
+        self.actor = load_module(self.actor.clone(), &dir.join("actor.bpk"))?;
+        self.actor_target = load_module(self.actor_target.clone(), &dir.join("actor_target.bpk"))?;
+        self.critic = load_module(self.critic.clone(), &dir.join("critic.bpk"))?;
+        self.critic_target =
+            load_module(self.critic_target.clone(), &dir.join("critic_target.bpk"))?;
+        self.actor_optim =
+            load_optimizer(self.actor_optim.clone(), &dir.join("actor_optimizer.bpk"))?;
+        self.critic_optim =
+            load_optimizer(self.critic_optim.clone(), &dir.join("critic_optimizer.bpk"))?;
+        Ok(())
+    }
+}

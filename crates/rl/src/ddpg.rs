@@ -1,0 +1,301 @@
+//! DDPG, deep deterministic policy gradient (Lillicrap et al. 2016; SPEC Eq. 4.24), as SB3 2.2.1
+//! runs it: TD3 without target smoothing, with the actor and targets updated every step. With
+//! more than one critic (the published DDPG+HER runs had two) the target takes their minimum,
+//! as SB3 does.
+
+use std::path::Path;
+
+use burn::module::Module;
+use burn::optim::GradientsParams;
+use burn::tensor::Device;
+use serde::{Deserialize, Serialize};
+
+use crate::actor_critic::DeterministicNets;
+use crate::algorithm::{
+    check_batch, finite_loss, require, rows_of, Agent, AgentState, BatchTensors, Losses,
+    OffPolicyAlgorithm, Schedule, TrainFreq,
+};
+use crate::error::Result;
+use crate::mlp::NetArch;
+use crate::noise::{explore, fill_uniform};
+use crate::polyak::polyak_update;
+use crate::replay::Batch;
+use crate::rng::{rng_from_seed, AgentRng};
+use crate::td3::sum_mse;
+
+/// DDPG hyperparameters. [`Default`] gives SB3 2.2.1's defaults; [`DdpgConfig::thesis`] the
+/// published runs' settings (THESIS_CODE §2.1).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DdpgConfig {
+    /// Adam learning rate of actor and critic. SB3: 1e-3; thesis 1e-3.
+    pub learning_rate: f64,
+    /// Adam ε. PyTorch's default 1e-8.
+    pub adam_epsilon: f64,
+    /// Replay capacity. SB3: 10⁶.
+    pub buffer_size: usize,
+    /// Environment steps with random actions before learning. SB3: 100.
+    pub learning_starts: usize,
+    /// Minibatch size. SB3 2.2.1: 100; thesis 256.
+    pub batch_size: usize,
+    /// Soft target update coefficient τ. SB3: 0.005.
+    pub tau: f64,
+    /// Discount γ. SB3: 0.99; thesis 0.95.
+    pub gamma: f64,
+    /// Training frequency. SB3 2.2.1: once per episode.
+    pub train_freq: TrainFreq,
+    /// Updates per training round, −1 for as many as steps collected. SB3 2.2.1: −1.
+    pub gradient_steps: i64,
+    /// Number of critics. SB3: 1; the published DDPG+HER runs: 2.
+    pub n_critics: usize,
+    /// Hidden layers of actor and critic. SB3: `[400, 300]` ReLU; thesis `[256, 256, 256]`.
+    pub net_arch: NetArch,
+    /// σ of the Gaussian exploration noise; `None` for none. SB3: none; thesis 0.1.
+    pub action_noise: Option<f64>,
+    /// Probability of a uniform random exploring action. SB3: 0; Table B.1: 0.3.
+    pub random_action_prob: f64,
+    /// Weight λ of the actor's action penalty `λ·mean(μ(s)²)`. SB3: 0; Table B.1: 1.0.
+    pub action_l2: f64,
+    /// Observations clipped to ±this before the networks; `None`: not clipped (SB3, thesis).
+    pub obs_clip: Option<f64>,
+}
+
+impl Default for DdpgConfig {
+    fn default() -> Self {
+        Self {
+            learning_rate: 1e-3,
+            adam_epsilon: 1e-8,
+            buffer_size: 1_000_000,
+            learning_starts: 100,
+            batch_size: 100,
+            tau: 0.005,
+            gamma: 0.99,
+            train_freq: TrainFreq::Episodes(1),
+            gradient_steps: -1,
+            n_critics: 1,
+            net_arch: NetArch::relu(&[400, 300]),
+            action_noise: None,
+            random_action_prob: 0.0,
+            action_l2: 0.0,
+            obs_clip: None,
+        }
+    }
+}
+
+impl DdpgConfig {
+    /// The published DDPG runs (THESIS_CODE §2.1): γ = 0.95, batch 256, `[256, 256, 256]`,
+    /// action noise σ = 0.1, one critic (set `n_critics = 2` for the DDPG+HER runs).
+    pub fn thesis() -> Self {
+        Self {
+            gamma: 0.95,
+            batch_size: 256,
+            net_arch: NetArch::relu(&[256, 256, 256]),
+            action_noise: Some(0.1),
+            ..Self::default()
+        }
+    }
+
+    /// Checks every value's range.
+    pub fn validate(&self) -> Result<()> {
+        require(self.learning_rate > 0.0, || {
+            "learning_rate must be positive".into()
+        })?;
+        require(self.batch_size > 0, || {
+            "batch_size must be at least 1".into()
+        })?;
+        require((0.0..=1.0).contains(&self.tau), || {
+            "tau must be in [0, 1]".into()
+        })?;
+        require((0.0..=1.0).contains(&self.gamma), || {
+            "gamma must be in [0, 1]".into()
+        })?;
+        require(
+            self.gradient_steps >= 1 || self.gradient_steps == -1,
+            || "gradient_steps must be at least 1, or -1".into(),
+        )?;
+        require(self.n_critics >= 1, || {
+            "n_critics must be at least 1".into()
+        })?;
+        require(self.action_noise.is_none_or(|s| s >= 0.0), || {
+            "action_noise must be non-negative".into()
+        })?;
+        require((0.0..=1.0).contains(&self.random_action_prob), || {
+            "random_action_prob must be in [0, 1]".into()
+        })?;
+        require(self.action_l2 >= 0.0, || {
+            "action_l2 must be non-negative".into()
+        })?;
+        require(self.obs_clip.is_none_or(|c| c > 0.0), || {
+            "obs_clip must be positive".into()
+        })
+    }
+}
+
+/// A DDPG agent.
+pub struct Ddpg {
+    config: DdpgConfig,
+    obs_dim: usize,
+    act_dim: usize,
+    nets: DeterministicNets,
+    rng: AgentRng,
+    n_updates: u64,
+}
+
+impl Ddpg {
+    /// A fresh agent for flat observations of `obs_dim` and actions of `act_dim` on `device`,
+    /// everything random drawn from `seed`.
+    pub fn new(
+        config: DdpgConfig,
+        obs_dim: usize,
+        act_dim: usize,
+        seed: u64,
+        device: &Device,
+    ) -> Result<Self> {
+        config.validate()?;
+        let mut rng = rng_from_seed(seed);
+        let nets = DeterministicNets::new(
+            obs_dim,
+            act_dim,
+            config.n_critics,
+            &config.net_arch,
+            config.adam_epsilon,
+            device,
+            &mut rng,
+        );
+        Ok(Self {
+            config,
+            obs_dim,
+            act_dim,
+            nets,
+            rng,
+            n_updates: 0,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &DdpgConfig {
+        &self.config
+    }
+}
+
+impl Agent for Ddpg {
+    fn obs_dim(&self) -> usize {
+        self.obs_dim
+    }
+
+    fn act_dim(&self) -> usize {
+        self.act_dim
+    }
+
+    fn act(&mut self, obs: &[f32], deterministic: bool, actions: &mut [f32]) -> Result<()> {
+        let rows = rows_of("act: observations", obs.len(), self.obs_dim)?;
+        crate::error::check_len("act: actions", rows * self.act_dim, actions.len())?;
+        self.nets
+            .act(obs, rows, self.obs_dim, self.config.obs_clip, actions);
+        if !deterministic {
+            explore(
+                &mut self.rng,
+                actions,
+                self.act_dim,
+                self.config.action_noise,
+                self.config.random_action_prob,
+            );
+        }
+        Ok(())
+    }
+
+    fn act_random(&mut self, actions: &mut [f32]) {
+        fill_uniform(&mut self.rng, actions);
+        explore(
+            &mut self.rng,
+            actions,
+            self.act_dim,
+            self.config.action_noise,
+            0.0,
+        );
+    }
+}
+
+impl OffPolicyAlgorithm for Ddpg {
+    fn name(&self) -> &'static str {
+        "DDPG"
+    }
+
+    fn schedule(&self) -> Schedule {
+        Schedule {
+            buffer_size: self.config.buffer_size,
+            learning_starts: self.config.learning_starts,
+            batch_size: self.config.batch_size,
+            train_freq: self.config.train_freq,
+            gradient_steps: self.config.gradient_steps,
+        }
+    }
+
+    fn update(&mut self, batch: &Batch) -> Result<Losses> {
+        check_batch(batch, self.obs_dim, self.act_dim)?;
+        let step = self.n_updates + 1;
+        let c = &self.config;
+        let nets = &mut self.nets;
+        let b = BatchTensors::new(batch, c.obs_clip, &nets.inner);
+
+        // Eq. 4.24: y = r + γ (1 − d) Q'(s', μ'(s'))  (min over the target critics if several).
+        let next_actions = nets.actor_target.forward(b.next_obs.clone());
+        let next_q = nets.critic_target.min_q(b.next_obs, next_actions);
+        let y = (b.rewards + b.not_terminated * next_q.mul_scalar(c.gamma)).autodiff();
+
+        // Critic loss Σ_i mean (Q_i(s, a) − y)².
+        let (obs, actions) = (b.obs.autodiff(), b.actions.autodiff());
+        let critic_loss = sum_mse(nets.critic.forward(obs.clone(), actions), &y);
+        let critic_value = finite_loss(&critic_loss, "DDPG", "critic", step)?;
+        let grads = GradientsParams::from_grads(critic_loss.backward(), &nets.critic);
+        nets.critic = nets
+            .critic_optim
+            .step(c.learning_rate, nets.critic.clone(), grads);
+
+        // Deterministic policy gradient: actor loss −mean Q_1(s, μ(s)) (+ λ·mean μ(s)²).
+        let pi = nets.actor.forward(obs.clone());
+        let mut actor_loss = nets
+            .critic
+            .clone()
+            .no_grad()
+            .q1(obs, pi.clone())
+            .mean()
+            .neg();
+        if c.action_l2 > 0.0 {
+            actor_loss = actor_loss + pi.square().mean().mul_scalar(c.action_l2);
+        }
+        let actor_value = finite_loss(&actor_loss, "DDPG", "actor", step)?;
+        let grads = GradientsParams::from_grads(actor_loss.backward(), &nets.actor);
+        nets.actor = nets
+            .actor_optim
+            .step(c.learning_rate, nets.actor.clone(), grads);
+
+        // Soft target updates θ' ← τθ + (1 − τ)θ'.
+        nets.critic_target = polyak_update(&nets.critic, nets.critic_target.clone(), c.tau);
+        nets.actor_target = polyak_update(&nets.actor, nets.actor_target.clone(), c.tau);
+
+        self.n_updates = step;
+        Ok(Losses {
+            critic: critic_value,
+            actor: Some(actor_value),
+            ..Losses::default()
+        })
+    }
+
+    fn n_updates(&self) -> u64 {
+        self.n_updates
+    }
+
+    fn save(&self, dir: &Path) -> Result<()> {
+        self.nets.save(dir)?;
+        AgentState::of(self.n_updates, &self.rng).save(dir)
+    }
+
+    fn load(&mut self, dir: &Path) -> Result<()> {
+        self.nets.load(dir)?;
+        let state = AgentState::load(dir)?;
+        self.n_updates = state.n_updates;
+        self.rng = state.rng.restore();
+        Ok(())
+    }
+}

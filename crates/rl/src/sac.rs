@@ -1,0 +1,514 @@
+//! SAC, soft actor-critic (Haarnoja et al. 2018; SPEC Eq. 4.27–4.31): a tanh-squashed Gaussian
+//! actor trained by reparameterisation, clipped double Q with an entropy term in the target,
+//! and automatic tuning of the temperature α. Follows SB3 2.2.1's `SAC.train`.
+
+use std::path::Path;
+
+use burn::module::Module;
+use burn::optim::{GradientsParams, ModuleOptimizer};
+use burn::tensor::Device;
+use serde::{Deserialize, Serialize};
+
+use crate::actor_critic::adam;
+use crate::algorithm::{
+    check_batch, finite_loss, normal_matrix, require, rows_of, Agent, AgentState, BatchTensors,
+    Losses, OffPolicyAlgorithm, Schedule, TrainFreq,
+};
+use crate::critic::Critic;
+use crate::error::Result;
+use crate::gaussian::GaussianActor;
+use crate::mlp::NetArch;
+use crate::noise::{explore, fill_uniform};
+use crate::polyak::polyak_update;
+use crate::record::{load_module, load_optimizer, save_module, save_optimizer};
+use crate::replay::Batch;
+use crate::rng::{rng_from_seed, AgentRng};
+use crate::temperature::{auto_target_entropy, EntCoef, Temperature};
+use crate::tensors::{matrix, write_into};
+
+/// SAC hyperparameters. [`Default`] gives SB3 2.2.1's defaults; [`SacConfig::thesis`] the
+/// published runs' settings (THESIS_CODE §2.1).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SacConfig {
+    /// Adam learning rate of actor, critics and temperature. SB3: 3e-4; thesis 1e-3.
+    pub learning_rate: f64,
+    /// Adam ε. PyTorch's default 1e-8.
+    pub adam_epsilon: f64,
+    /// Replay capacity. SB3: 10⁶.
+    pub buffer_size: usize,
+    /// Environment steps with random actions before learning. SB3: 100.
+    pub learning_starts: usize,
+    /// Minibatch size. SB3: 256; thesis 256.
+    pub batch_size: usize,
+    /// Soft target update coefficient τ. SB3: 0.005.
+    pub tau: f64,
+    /// Discount γ. SB3: 0.99; thesis 0.95.
+    pub gamma: f64,
+    /// Training frequency. SB3: every step.
+    pub train_freq: TrainFreq,
+    /// Updates per training round, −1 for as many as steps collected. SB3: 1.
+    pub gradient_steps: i64,
+    /// α: `"auto"` (learned from 1), `"auto_<init>"` or a fixed number. SB3: `"auto"`.
+    pub ent_coef: EntCoef,
+    /// Target entropy of the automatic α; `None`: −dim(A) (SB3 `"auto"`).
+    pub target_entropy: Option<f64>,
+    /// Critic targets are updated every this many updates. SB3: 1.
+    pub target_update_interval: u64,
+    /// Number of critics (the target and the actor use their minimum). SB3: 2.
+    pub n_critics: usize,
+    /// Hidden layers of actor and critics. SB3: `[256, 256]` ReLU; thesis `[256, 256, 256]`.
+    pub net_arch: NetArch,
+    /// σ of Gaussian noise added to the sampled exploring action (SB3 applies a configured
+    /// `action_noise` to SAC too); `None` for none. SB3: none; thesis 0.1.
+    pub action_noise: Option<f64>,
+    /// Probability of a uniform random exploring action. SB3: 0; Table B.1: 0.3.
+    pub random_action_prob: f64,
+    /// Observations clipped to ±this before the networks; `None`: not clipped (SB3, thesis).
+    pub obs_clip: Option<f64>,
+}
+
+impl Default for SacConfig {
+    fn default() -> Self {
+        Self {
+            learning_rate: 3e-4,
+            adam_epsilon: 1e-8,
+            buffer_size: 1_000_000,
+            learning_starts: 100,
+            batch_size: 256,
+            tau: 0.005,
+            gamma: 0.99,
+            train_freq: TrainFreq::Steps(1),
+            gradient_steps: 1,
+            ent_coef: EntCoef::default(),
+            target_entropy: None,
+            target_update_interval: 1,
+            n_critics: 2,
+            net_arch: NetArch::relu(&[256, 256]),
+            action_noise: None,
+            random_action_prob: 0.0,
+            obs_clip: None,
+        }
+    }
+}
+
+impl SacConfig {
+    /// The published SAC runs (THESIS_CODE §2.1): learning rate 1e-3, γ = 0.95, batch 256,
+    /// `[256, 256, 256]`, action noise σ = 0.1 on top of the sampled action.
+    pub fn thesis() -> Self {
+        Self {
+            learning_rate: 1e-3,
+            gamma: 0.95,
+            batch_size: 256,
+            net_arch: NetArch::relu(&[256, 256, 256]),
+            action_noise: Some(0.1),
+            ..Self::default()
+        }
+    }
+
+    /// Checks every value's range.
+    pub fn validate(&self) -> Result<()> {
+        require(self.learning_rate > 0.0, || {
+            "learning_rate must be positive".into()
+        })?;
+        require(self.batch_size > 0, || {
+            "batch_size must be at least 1".into()
+        })?;
+        require((0.0..=1.0).contains(&self.tau), || {
+            "tau must be in [0, 1]".into()
+        })?;
+        require((0.0..=1.0).contains(&self.gamma), || {
+            "gamma must be in [0, 1]".into()
+        })?;
+        require(
+            self.gradient_steps >= 1 || self.gradient_steps == -1,
+            || "gradient_steps must be at least 1, or -1".into(),
+        )?;
+        require(self.target_update_interval >= 1, || {
+            "target_update_interval must be at least 1".into()
+        })?;
+        require(self.n_critics >= 1, || {
+            "n_critics must be at least 1".into()
+        })?;
+        require(self.action_noise.is_none_or(|s| s >= 0.0), || {
+            "action_noise must be non-negative".into()
+        })?;
+        require((0.0..=1.0).contains(&self.random_action_prob), || {
+            "random_action_prob must be in [0, 1]".into()
+        })?;
+        require(self.obs_clip.is_none_or(|c| c > 0.0), || {
+            "obs_clip must be positive".into()
+        })
+    }
+}
+
+/// The temperature: learned (a module with its own optimizer) or fixed.
+enum Alpha {
+    Learned {
+        temperature: Temperature,
+        optimizer: ModuleOptimizer,
+        target_entropy: f64,
+    },
+    Fixed(f32),
+}
+
+/// A SAC agent.
+pub struct Sac {
+    config: SacConfig,
+    obs_dim: usize,
+    act_dim: usize,
+    device: Device,
+    inner: Device,
+    actor: GaussianActor,
+    critic: Critic,
+    critic_target: Critic,
+    actor_optim: ModuleOptimizer,
+    critic_optim: ModuleOptimizer,
+    alpha: Alpha,
+    rng: AgentRng,
+    n_updates: u64,
+}
+
+impl Sac {
+    /// A fresh agent for flat observations of `obs_dim` and actions of `act_dim` on `device`,
+    /// everything random drawn from `seed`.
+    pub fn new(
+        config: SacConfig,
+        obs_dim: usize,
+        act_dim: usize,
+        seed: u64,
+        device: &Device,
+    ) -> Result<Self> {
+        config.validate()?;
+        let mut rng = rng_from_seed(seed);
+        let inner = device.clone().without_autodiff();
+        let device = device.clone().autodiff();
+        let actor = GaussianActor::new(obs_dim, act_dim, &config.net_arch, &device, &mut rng);
+        let critic = Critic::new(
+            obs_dim,
+            act_dim,
+            config.n_critics,
+            &config.net_arch,
+            &device,
+            &mut rng,
+        );
+        let alpha = match config.ent_coef {
+            EntCoef::Auto { init } => Alpha::Learned {
+                temperature: Temperature::new(init, &device),
+                optimizer: adam(config.adam_epsilon),
+                target_entropy: config
+                    .target_entropy
+                    .unwrap_or_else(|| auto_target_entropy(act_dim)),
+            },
+            EntCoef::Fixed(alpha) => Alpha::Fixed(alpha as f32),
+        };
+        Ok(Self {
+            obs_dim,
+            act_dim,
+            critic_target: critic.valid(),
+            actor,
+            critic,
+            actor_optim: adam(config.adam_epsilon),
+            critic_optim: adam(config.adam_epsilon),
+            alpha,
+            rng,
+            n_updates: 0,
+            device,
+            inner,
+            config,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &SacConfig {
+        &self.config
+    }
+
+    /// The actor.
+    pub fn actor(&self) -> &GaussianActor {
+        &self.actor
+    }
+
+    /// The current temperature α.
+    pub fn alpha(&self) -> f32 {
+        match &self.alpha {
+            Alpha::Learned { temperature, .. } => temperature.alpha(),
+            Alpha::Fixed(a) => *a,
+        }
+    }
+}
+
+impl Agent for Sac {
+    fn obs_dim(&self) -> usize {
+        self.obs_dim
+    }
+
+    fn act_dim(&self) -> usize {
+        self.act_dim
+    }
+
+    fn act(&mut self, obs: &[f32], deterministic: bool, actions: &mut [f32]) -> Result<()> {
+        let rows = rows_of("act: observations", obs.len(), self.obs_dim)?;
+        crate::error::check_len("act: actions", rows * self.act_dim, actions.len())?;
+        let mut x = matrix(obs, rows, self.obs_dim, &self.inner);
+        if let Some(c) = self.config.obs_clip {
+            x = x.clamp(-c as f32, c as f32);
+        }
+        let actor = self.actor.valid();
+        if deterministic {
+            write_into(actor.deterministic(x), actions);
+        } else {
+            let noise = normal_matrix(&mut self.rng, rows, self.act_dim, 1.0, &self.inner);
+            write_into(actor.sample(x, noise).0, actions);
+            explore(
+                &mut self.rng,
+                actions,
+                self.act_dim,
+                self.config.action_noise,
+                self.config.random_action_prob,
+            );
+        }
+        Ok(())
+    }
+
+    fn act_random(&mut self, actions: &mut [f32]) {
+        fill_uniform(&mut self.rng, actions);
+        explore(
+            &mut self.rng,
+            actions,
+            self.act_dim,
+            self.config.action_noise,
+            0.0,
+        );
+    }
+}
+
+impl OffPolicyAlgorithm for Sac {
+    fn name(&self) -> &'static str {
+        "SAC"
+    }
+
+    fn schedule(&self) -> Schedule {
+        Schedule {
+            buffer_size: self.config.buffer_size,
+            learning_starts: self.config.learning_starts,
+            batch_size: self.config.batch_size,
+            train_freq: self.config.train_freq,
+            gradient_steps: self.config.gradient_steps,
+        }
+    }
+
+    fn update(&mut self, batch: &Batch) -> Result<Losses> {
+        check_batch(batch, self.obs_dim, self.act_dim)?;
+        let step = self.n_updates + 1;
+        let c = &self.config;
+        let (rows, m) = (batch.len, self.act_dim);
+        let b = BatchTensors::new(batch, c.obs_clip, &self.inner);
+        let obs = b.obs.clone().autodiff();
+
+        // Eq. 4.29, reparameterised action a = tanh(μ(s) + σ(s) ⊙ ξ), ξ ~ N(0, I), and log π(a|s).
+        let xi = normal_matrix(&mut self.rng, rows, m, 1.0, &self.device);
+        let (actions_pi, log_prob) = self.actor.sample(obs.clone(), xi);
+
+        // Eq. 4.31, temperature: J(α) = −mean(log α · (log π(a|s) + H̄)); α is read before its step.
+        let (alpha, mut ent_coef_loss) = (self.alpha(), None);
+        if let Alpha::Learned {
+            temperature,
+            optimizer,
+            target_entropy,
+        } = &mut self.alpha
+        {
+            let gap = log_prob.clone().detach().add_scalar(*target_entropy);
+            let loss = (temperature.log_alpha().unsqueeze::<2>() * gap)
+                .mean()
+                .neg();
+            ent_coef_loss = Some(finite_loss(&loss, "SAC", "entropy coefficient", step)?);
+            let grads = GradientsParams::from_grads(loss.backward(), &*temperature);
+            *temperature = optimizer.step(c.learning_rate, temperature.clone(), grads);
+        }
+
+        // Eq. 4.28, soft target: y = r + γ (1 − d) (min_i Q'_i(s', a') − α log π(a'|s')), a' ~ π(·|s').
+        let xi_next = normal_matrix(&mut self.rng, rows, m, 1.0, &self.inner);
+        let (next_actions, next_log_prob) = self.actor.valid().sample(b.next_obs.clone(), xi_next);
+        let next_q =
+            self.critic_target.min_q(b.next_obs, next_actions) - next_log_prob.mul_scalar(alpha);
+        let y = (b.rewards + b.not_terminated * next_q.mul_scalar(c.gamma)).autodiff();
+
+        // Eq. 4.27, critic loss J_Q = ½ Σ_i mean (Q_i(s, a) − y)².
+        let critic_loss = self
+            .critic
+            .forward(obs.clone(), b.actions.autodiff())
+            .into_iter()
+            .map(|q| (q - y.clone()).square().mean())
+            .reduce(|x, z| x + z)
+            .expect("at least one critic")
+            .mul_scalar(0.5);
+        let critic_value = finite_loss(&critic_loss, "SAC", "critic", step)?;
+        let grads = GradientsParams::from_grads(critic_loss.backward(), &self.critic);
+        self.critic = self
+            .critic_optim
+            .step(c.learning_rate, self.critic.clone(), grads);
+
+        // Eq. 4.30, actor loss J_π = mean(α log π(a|s) − min_i Q_i(s, a)) with the updated critics.
+        let min_q_pi = self.critic.clone().no_grad().min_q(obs, actions_pi);
+        let actor_loss = (log_prob.mul_scalar(alpha) - min_q_pi).mean();
+        let actor_value = finite_loss(&actor_loss, "SAC", "actor", step)?;
+        let grads = GradientsParams::from_grads(actor_loss.backward(), &self.actor);
+        self.actor = self
+            .actor_optim
+            .step(c.learning_rate, self.actor.clone(), grads);
+
+        // Soft target update of the critics θ' ← τθ + (1 − τ)θ'.
+        if step.is_multiple_of(c.target_update_interval) {
+            self.critic_target = polyak_update(&self.critic, self.critic_target.clone(), c.tau);
+        }
+
+        self.n_updates = step;
+        Ok(Losses {
+            critic: critic_value,
+            actor: Some(actor_value),
+            ent_coef: Some(alpha),
+            ent_coef_loss,
+        })
+    }
+
+    fn n_updates(&self) -> u64 {
+        self.n_updates
+    }
+
+    fn save(&self, dir: &Path) -> Result<()> {
+        save_module(&self.actor, &dir.join("actor.bpk"))?;
+        save_module(&self.critic, &dir.join("critic.bpk"))?;
+        save_module(&self.critic_target, &dir.join("critic_target.bpk"))?;
+        save_optimizer(&self.actor_optim, &dir.join("actor_optimizer.bpk"))?;
+        save_optimizer(&self.critic_optim, &dir.join("critic_optimizer.bpk"))?;
+        if let Alpha::Learned {
+            temperature,
+            optimizer,
+            ..
+        } = &self.alpha
+        {
+            save_module(temperature, &dir.join("temperature.bpk"))?;
+            save_optimizer(optimizer, &dir.join("temperature_optimizer.bpk"))?;
+        }
+        AgentState::of(self.n_updates, &self.rng).save(dir)
+    }
+
+    fn load(&mut self, dir: &Path) -> Result<()> {
+        self.actor = load_module(self.actor.clone(), &dir.join("actor.bpk"))?;
+        self.critic = load_module(self.critic.clone(), &dir.join("critic.bpk"))?;
+        self.critic_target =
+            load_module(self.critic_target.clone(), &dir.join("critic_target.bpk"))?;
+        self.actor_optim =
+            load_optimizer(self.actor_optim.clone(), &dir.join("actor_optimizer.bpk"))?;
+        self.critic_optim =
+            load_optimizer(self.critic_optim.clone(), &dir.join("critic_optimizer.bpk"))?;
+        if let Alpha::Learned {
+            temperature,
+            optimizer,
+            ..
+        } = &mut self.alpha
+        {
+            *temperature = load_module(temperature.clone(), &dir.join("temperature.bpk"))?;
+            *optimizer = load_optimizer(optimizer.clone(), &dir.join("temperature_optimizer.bpk"))?;
+        }
+        let state = AgentState::load(dir)?;
+        self.n_updates = state.n_updates;
+        self.rng = state.rng.restore();
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::noise::fill_uniform;
+
+    fn small(ent_coef: EntCoef, target_entropy: Option<f64>) -> Sac {
+        let config = SacConfig {
+            net_arch: NetArch::relu(&[8, 8]),
+            ent_coef,
+            target_entropy,
+            learning_rate: 1e-2,
+            ..SacConfig::default()
+        };
+        Sac::new(config, 3, 2, 5, &Device::flex()).expect("valid")
+    }
+
+    fn batch() -> Batch {
+        let mut b = Batch::new(32, 3, 2);
+        let mut rng = rng_from_seed(2);
+        fill_uniform(&mut rng, &mut b.obs);
+        fill_uniform(&mut rng, &mut b.next_obs);
+        fill_uniform(&mut rng, &mut b.actions);
+        fill_uniform(&mut rng, &mut b.rewards);
+        b
+    }
+
+    #[test]
+    fn alpha_rises_when_entropy_is_below_target_and_falls_when_above() {
+        let b = batch();
+        // A 2-D squashed Gaussian has entropy far below +10 and far above −50.
+        let mut wants_more = small(EntCoef::Auto { init: 1.0 }, Some(10.0));
+        let mut wants_less = small(EntCoef::Auto { init: 1.0 }, Some(-50.0));
+        for _ in 0..20 {
+            wants_more.update(&b).expect("finite");
+            wants_less.update(&b).expect("finite");
+        }
+        assert!(wants_more.alpha() > 1.1, "α = {}", wants_more.alpha());
+        assert!(wants_less.alpha() < 0.9, "α = {}", wants_less.alpha());
+        // Adam moves log α by about the learning rate per step.
+        assert!(wants_more.alpha() < (20.0f32 * 1.1e-2).exp());
+    }
+
+    #[test]
+    fn fixed_alpha_stays_and_is_reported() {
+        let b = batch();
+        let mut agent = small(EntCoef::Fixed(0.3), None);
+        let losses = agent.update(&b).expect("finite");
+        assert_eq!(losses.ent_coef, Some(0.3));
+        assert_eq!(losses.ent_coef_loss, None);
+        assert_eq!(agent.alpha(), 0.3);
+    }
+
+    #[test]
+    fn saved_agent_continues_identically() {
+        let b = batch();
+        let mut agent = small(EntCoef::default(), None);
+        for _ in 0..3 {
+            agent.update(&b).expect("finite");
+        }
+        let dir = std::env::temp_dir().join(format!("armgym-rl-sac-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        agent.save(&dir).expect("saved");
+        let continued: Vec<Losses> = (0..3).map(|_| agent.update(&b).expect("finite")).collect();
+        let mut restored = small(EntCoef::default(), None);
+        // A different seed: everything must come from the files.
+        restored.rng = rng_from_seed(77);
+        restored.load(&dir).expect("loaded");
+        let resumed: Vec<Losses> = (0..3)
+            .map(|_| restored.update(&b).expect("finite"))
+            .collect();
+        assert_eq!(continued, resumed);
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn a_non_finite_loss_names_the_update_step() {
+        let mut b = batch();
+        b.obs[0] = f32::INFINITY;
+        let mut agent = small(EntCoef::Fixed(0.1), None);
+        let err = agent.update(&b).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                crate::error::RlError::NonFiniteLoss {
+                    algorithm: "SAC",
+                    step: 1,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+    }
+}
