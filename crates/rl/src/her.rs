@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, RlError};
 use crate::replay::{Batch, ReplayBuffer};
-use crate::vec_env::flat_dim;
+use crate::vec_env::{desired_goal_range, flat_dim};
 
 /// Which step of the episode provides the new goal.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -129,9 +129,10 @@ impl HerSampler {
             };
             let source = buffer.row_in_episode(buffer.env_of(row), start, j);
             let goal = buffer.next_achieved_goal(source);
-            // The desired goal sits at [g, 2g) of a flat row, before and after the step alike.
-            out.obs[b * f + g..b * f + 2 * g].copy_from_slice(goal);
-            out.next_obs[b * f + g..b * f + 2 * g].copy_from_slice(goal);
+            // The new desired goal, before and after the step alike.
+            let d = desired_goal_range(o, g);
+            out.obs[b * f + d.start..b * f + d.end].copy_from_slice(goal);
+            out.next_obs[b * f + d.start..b * f + d.end].copy_from_slice(goal);
             out.goal_source[b] = Some(source);
             self.goals[v * g..(v + 1) * g].copy_from_slice(goal);
             self.achieved[v * g..(v + 1) * g].copy_from_slice(buffer.next_achieved_goal(row));
@@ -271,7 +272,7 @@ mod tests {
             assert_eq!(buffer.episode_length(row), LENGTHS[env]);
             assert_eq!(buffer.step_in_episode(row) as f32, own[2]);
             assert_eq!(own[0], env as f32);
-            let goal = &batch.obs[b * f + 3..b * f + 6];
+            let goal = &batch.obs[b * f + 4..b * f + 7];
             match batch.goal_source[b] {
                 None => {
                     assert_eq!(goal, &[9.0, 9.0, 9.0]);
@@ -280,7 +281,7 @@ mod tests {
                 Some(source) => {
                     assert_eq!(buffer.env_of(source), env, "same environment");
                     assert_eq!(goal, buffer.next_achieved_goal(source));
-                    assert_eq!(&batch.next_obs[b * f + 3..b * f + 6], goal);
+                    assert_eq!(&batch.next_obs[b * f + 4..b * f + 7], goal);
                     assert_eq!(goal[0], env as f32, "same environment");
                     assert_eq!(goal[1], own[1], "same episode");
                     let (t, j) = (own[2] as usize, goal[2] as usize - 1);

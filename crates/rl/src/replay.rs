@@ -517,9 +517,9 @@ mod tests {
             .expect("non-empty");
         for b in 0..4 {
             let v = (20 + buffer.env_of(batch.indices[b])) as f32;
-            // [achieved, desired, observation]
-            assert_eq!(&batch.obs[3 * b..3 * b + 3], &[v, -1.0, v]);
-            assert_eq!(&batch.next_obs[3 * b..3 * b + 3], &[v + 1.0, -1.0, v + 1.0]);
+            // [observation, achieved, desired]
+            assert_eq!(&batch.obs[3 * b..3 * b + 3], &[v, v, -1.0]);
+            assert_eq!(&batch.next_obs[3 * b..3 * b + 3], &[v + 1.0, v + 1.0, -1.0]);
         }
     }
 

@@ -39,16 +39,20 @@ pub fn flat_dim(obs_dim: usize, goal_dim: usize) -> usize {
     obs_dim + 2 * goal_dim
 }
 
-/// Writes one flat observation row from its parts, in the key order of a Gymnasium `Dict`
-/// space (sorted keys) that SB3's `CombinedExtractor` concatenates:
-/// `[achieved_goal, desired_goal, observation]`.
+/// Writes one flat observation row from its parts: `[observation, achieved_goal,
+/// desired_goal]`, the flat row of `armgym-env` (for the arm: p, velocity, p, target).
 ///
-/// `out` must hold exactly `achieved.len() + desired.len() + observation.len()` values.
+/// `out` must hold exactly `observation.len() + achieved.len() + desired.len()` values.
 pub fn flatten_row(observation: &[f32], achieved: &[f32], desired: &[f32], out: &mut [f32]) {
-    let g = achieved.len();
-    out[..g].copy_from_slice(achieved);
-    out[g..2 * g].copy_from_slice(desired);
-    out[2 * g..].copy_from_slice(observation);
+    let (o, g) = (observation.len(), achieved.len());
+    out[..o].copy_from_slice(observation);
+    out[o..o + g].copy_from_slice(achieved);
+    out[o + g..o + 2 * g].copy_from_slice(desired);
+}
+
+/// Where the desired goal sits in a flat row (the part hindsight relabelling rewrites).
+pub fn desired_goal_range(obs_dim: usize, goal_dim: usize) -> std::ops::Range<usize> {
+    obs_dim + goal_dim..obs_dim + 2 * goal_dim
 }
 
 /// The observations of N copies, struct of arrays, row-major.
@@ -223,4 +227,22 @@ pub trait VecEnv {
     /// (`B × goal_dim` each, one reward per row into `out`, `B` values). Must equal the reward
     /// `step` returns for the same goals: hindsight relabelling relies on it.
     fn compute_reward(&self, achieved: &[f32], desired: &[f32], out: &mut [f32]);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn flat_rows_are_observation_achieved_desired() {
+        let mut obs = GoalObs::new(2, 2, 1);
+        obs.observation.copy_from_slice(&[1.0, 2.0, 5.0, 6.0]);
+        obs.achieved_goal.copy_from_slice(&[3.0, 7.0]);
+        obs.desired_goal.copy_from_slice(&[4.0, 8.0]);
+        let mut flat = vec![0.0; 2 * obs.flat_dim()];
+        obs.flatten_into(&mut flat);
+        assert_eq!(flat, [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]);
+        assert_eq!(desired_goal_range(2, 1), 3..4);
+        assert_eq!(flat[desired_goal_range(2, 1)], [4.0]);
+    }
 }
