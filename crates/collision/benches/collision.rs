@@ -30,6 +30,19 @@ fn checks(c: &mut Criterion) {
         let mut frames = Frames::new();
         let mut placed = PlacedBoxes::new();
         let mut k = 0usize;
+        c.bench_function(&format!("{name}/link_frames_into"), |b| {
+            b.iter(|| {
+                k = (k + 1) & 1023;
+                link_frames_into(&robot, black_box(&qs[k]), &mut frames).ok()
+            })
+        });
+        let _ = link_frames_into(&robot, &qs[0], &mut frames);
+        c.bench_function(&format!("{name}/place_into"), |b| {
+            b.iter(|| {
+                place_into(&robot, &model, black_box(&frames), &mut placed);
+                black_box(placed.len())
+            })
+        });
         c.bench_function(&format!("{name}/self_collision_reduced"), |b| {
             b.iter(|| {
                 k = (k + 1) & 1023;
