@@ -40,6 +40,9 @@ const ROBOTS: [(&str, &str); 6] = [
 /// Swept samples of the standard set's swept rows.
 const SUITE_SWEPT: usize = 8;
 
+/// Random-action steps per robot and task of the thesis-vs-fast comparison.
+const COMPARE_STEPS: usize = 5_000;
+
 /// Which IK preset.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PresetArg {
@@ -231,6 +234,7 @@ pub fn run(args: &BenchEnvArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     eprintln!("bench env: breakdown (one thread) …");
     let breakdown = breakdown(&specs[0], args.seed, args.steps.min(20_000));
     let mut controller = Vec::new();
+    let mut compare = Vec::new();
     if args.controller_episodes > 0 {
         eprintln!("bench env: proportional controller on every robot …");
         for (stem, label) in ROBOTS {
@@ -247,6 +251,15 @@ pub fn run(args: &BenchEnvArgs, out: &mut dyn Write) -> anyhow::Result<()> {
                 }
             }
         }
+        eprintln!("bench env: thesis vs fast preset on every robot …");
+        for (stem, label) in ROBOTS {
+            for task in ["e1", "e2"] {
+                let file = dir.join(format!("{stem}.toml"));
+                let a = load_spec(&file, config(task, IkPreset::Thesis, 0))?;
+                let b = load_spec(&file, config(task, IkPreset::Fast, 0))?;
+                compare.push(compare_presets(&a, &b, label, args.seed, COMPARE_STEPS));
+            }
+        }
     }
     let report = render(
         args,
@@ -255,6 +268,7 @@ pub fn run(args: &BenchEnvArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         &runs,
         &breakdown,
         &controller,
+        &compare,
         (&load_start, &load_end),
     );
     write_atomic(&args.out, report.as_bytes())?;
@@ -487,6 +501,61 @@ fn controller_row(
     row
 }
 
+/// The thesis and the fast preset stepped in lockstep with the same random actions.
+struct CompareRow {
+    label: &'static str,
+    task: String,
+    steps: usize,
+    /// Steps where the two differ in terminated, truncated or the truncation reason.
+    different_outcome: usize,
+    max_dp: f64,
+    max_dq: f64,
+}
+
+fn compare_presets(
+    a: &Arc<EnvSpec>,
+    b: &Arc<EnvSpec>,
+    label: &'static str,
+    seed: u64,
+    steps: usize,
+) -> CompareRow {
+    let mut ea = Env::new(a.clone(), seed, 0);
+    let mut eb = Env::new(b.clone(), seed, 0);
+    let mut rng = StdRng::seed_from_u64(seed ^ 0xc0_4a7e);
+    let mut act = [0.0f32; ACTION_LEN];
+    let mut row = CompareRow {
+        label,
+        task: a.config().task.clone(),
+        steps,
+        different_outcome: 0,
+        max_dp: 0.0,
+        max_dq: 0.0,
+    };
+    for _ in 0..steps {
+        random_actions(&mut rng, &mut act);
+        let (x, y) = (ea.step(act), eb.step(act));
+        let same = x.terminated == y.terminated
+            && x.truncated == y.truncated
+            && x.info.truncation == y.info.truncation;
+        row.different_outcome += usize::from(!same);
+        let dp = (Vector3::from(ea.position()) - Vector3::from(eb.position())).norm();
+        let dq = ea
+            .joints()
+            .iter()
+            .zip(eb.joints())
+            .map(|(u, v)| (u - v).abs())
+            .fold(0.0, f64::max);
+        row.max_dp = row.max_dp.max(dp);
+        row.max_dq = row.max_dq.max(dq);
+        if x.terminated || x.truncated || y.terminated || y.truncated {
+            // Same stream, same draws: both start the same next episode.
+            ea.reset();
+            eb.reset();
+        }
+    }
+    row
+}
+
 fn reasons_text(reasons: &[usize; EndReason::ALL.len()]) -> String {
     let parts: Vec<String> = EndReason::ALL
         .iter()
@@ -503,6 +572,7 @@ fn render(
     runs: &[Run],
     b: &Breakdown,
     controller: &[ControllerRow],
+    compare: &[CompareRow],
     (load_start, load_end): (&Option<String>, &Option<String>),
 ) -> String {
     let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
@@ -646,6 +716,35 @@ fn render(
                 100.0 * r.successes as f64 / r.episodes.max(1) as f64,
                 r.success_steps as f64 / r.successes.max(1) as f64,
                 reasons_text(&r.reasons)
+            );
+        }
+    }
+    if !compare.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n## Thesis vs fast preset, the same random actions\n\n\
+             Each robot and task stepped {} times with both presets in lockstep (uniformly random \
+             actions, both reset together whenever either episode ends). A step's outcome is \
+             its terminated and truncated flags and reason. From a warm start a 4 cm step has \
+             one nearby solution; on the 7-joint arms the two solvers may drift apart in the \
+             null space, which the joint column shows.\n",
+            COMPARE_STEPS
+        );
+        let _ = writeln!(
+            s,
+            "| robot | task | steps | steps with a different outcome | max end-effector difference [m] | max joint difference [rad or m] |"
+        );
+        let _ = writeln!(s, "|---|---|---:|---:|---:|---:|");
+        for r in compare {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {:.1e} | {:.1e} |",
+                r.label,
+                r.task.to_uppercase(),
+                r.steps,
+                r.different_outcome,
+                r.max_dp,
+                r.max_dq
             );
         }
     }
