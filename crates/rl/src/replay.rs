@@ -74,6 +74,8 @@ impl Batch {
     }
 }
 
+const REPLAY_MAGIC: &[u8; 8] = b"ARMGYMR1";
+
 /// Preallocated replay storage for N interleaved environments.
 #[derive(Clone, Debug)]
 pub struct ReplayBuffer {
@@ -318,6 +320,140 @@ impl ReplayBuffer {
         out.goal_source[b] = None;
     }
 
+    /// Writes the whole buffer (contents, position, episode bookkeeping) to `path` in a
+    /// little-endian binary format, atomically, so a resumed run samples exactly what the
+    /// interrupted one would have.
+    pub fn save(&self, path: &std::path::Path) -> Result<()> {
+        let mut out = Vec::with_capacity(64 + self.byte_len());
+        out.extend_from_slice(REPLAY_MAGIC);
+        let header = [
+            self.spec.num_envs,
+            self.spec.obs_dim,
+            self.spec.goal_dim,
+            self.spec.act_dim,
+            self.positions,
+            self.pos,
+            usize::from(self.full),
+        ];
+        for v in header {
+            out.extend_from_slice(&(v as u64).to_le_bytes());
+        }
+        for array in self.float_arrays() {
+            for v in array {
+                out.extend_from_slice(&v.to_le_bytes());
+            }
+        }
+        for array in [&self.terminated, &self.truncated] {
+            out.extend(array.iter().map(|&b| u8::from(b)));
+        }
+        for array in [
+            &self.ep_start,
+            &self.ep_length,
+            &self.current_start,
+            &self.current_len,
+        ] {
+            for &v in array {
+                out.extend_from_slice(&(v as u64).to_le_bytes());
+            }
+        }
+        crate::record::write_atomic(path, &out)
+    }
+
+    /// Reads a buffer written by [`ReplayBuffer::save`].
+    pub fn load(path: &std::path::Path) -> Result<Self> {
+        let bytes = std::fs::read(path).map_err(|source| RlError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let bad = |what: &str| RlError::Record {
+            path: path.to_path_buf(),
+            message: format!("not a replay buffer file ({what})"),
+        };
+        if bytes.len() < 8 + 7 * 8 || &bytes[..8] != REPLAY_MAGIC {
+            return Err(bad("header"));
+        }
+        let mut at = 8;
+        let mut next_u64 = |bytes: &[u8]| {
+            let v = u64::from_le_bytes(bytes[at..at + 8].try_into().expect("8 bytes"));
+            at += 8;
+            v as usize
+        };
+        let h: Vec<usize> = (0..7).map(|_| next_u64(&bytes)).collect();
+        let spec = EnvSpec {
+            num_envs: h[0],
+            obs_dim: h[1],
+            goal_dim: h[2],
+            act_dim: h[3],
+        };
+        let positions = h[4];
+        let mut buffer = ReplayBuffer::new(spec, positions * spec.num_envs)?;
+        if buffer.positions != positions || h[5] >= positions.max(1) || h[6] > 1 {
+            return Err(bad("sizes"));
+        }
+        if bytes.len() != 8 + 7 * 8 + buffer.byte_len() {
+            return Err(bad("length"));
+        }
+        buffer.pos = h[5];
+        buffer.full = h[6] == 1;
+        for array in buffer.float_arrays_mut() {
+            for v in array.iter_mut() {
+                *v = f32::from_le_bytes(bytes[at..at + 4].try_into().expect("4 bytes"));
+                at += 4;
+            }
+        }
+        for array in [&mut buffer.terminated, &mut buffer.truncated] {
+            for v in array.iter_mut() {
+                *v = bytes[at] != 0;
+                at += 1;
+            }
+        }
+        for array in [
+            &mut buffer.ep_start,
+            &mut buffer.ep_length,
+            &mut buffer.current_start,
+            &mut buffer.current_len,
+        ] {
+            for v in array.iter_mut() {
+                *v = u64::from_le_bytes(bytes[at..at + 8].try_into().expect("8 bytes")) as usize;
+                at += 8;
+            }
+        }
+        Ok(buffer)
+    }
+
+    fn float_arrays(&self) -> [&Vec<f32>; 8] {
+        [
+            &self.observation,
+            &self.achieved_goal,
+            &self.desired_goal,
+            &self.next_observation,
+            &self.next_achieved_goal,
+            &self.next_desired_goal,
+            &self.actions,
+            &self.rewards,
+        ]
+    }
+
+    fn float_arrays_mut(&mut self) -> [&mut Vec<f32>; 8] {
+        [
+            &mut self.observation,
+            &mut self.achieved_goal,
+            &mut self.desired_goal,
+            &mut self.next_observation,
+            &mut self.next_achieved_goal,
+            &mut self.next_desired_goal,
+            &mut self.actions,
+            &mut self.rewards,
+        ]
+    }
+
+    /// Bytes of the arrays in a saved file.
+    fn byte_len(&self) -> usize {
+        let floats: usize = self.float_arrays().iter().map(|a| a.len()).sum();
+        let rows = self.capacity();
+        4 * floats + 2 * rows + 8 * (2 * rows + 2 * self.spec.num_envs)
+    }
+
     /// The environment that stored row `row`.
     pub fn env_of(&self, row: usize) -> usize {
         row % self.spec.num_envs
@@ -542,6 +678,32 @@ mod tests {
         assert!(a.indices.iter().all(|&r| r < buffer.len()));
         // Rows of both environments are drawn.
         assert!(a.indices.iter().any(|&r| r % 2 == 0) && a.indices.iter().any(|&r| r % 2 == 1));
+    }
+
+    #[test]
+    fn saved_buffer_loads_identically() {
+        let mut buffer = ReplayBuffer::new(spec(), 10).expect("valid");
+        for t in 0..8 {
+            add_step(&mut buffer, t, [t % 3 == 2, false], [false, t % 4 == 3]);
+        }
+        let path =
+            std::env::temp_dir().join(format!("armgym-rl-replay-{}.bin", std::process::id()));
+        buffer.save(&path).expect("saved");
+        let mut loaded = ReplayBuffer::load(&path).expect("loaded");
+        std::fs::remove_file(&path).ok();
+        assert_eq!(format!("{buffer:?}"), format!("{loaded:?}"));
+        // Both go on the same way.
+        add_step(&mut buffer, 8, [true, true], [false, false]);
+        add_step(&mut loaded, 8, [true, true], [false, false]);
+        assert_eq!(format!("{buffer:?}"), format!("{loaded:?}"));
+        let garbage =
+            std::env::temp_dir().join(format!("armgym-rl-bad-{}.bin", std::process::id()));
+        std::fs::write(&garbage, b"ARMGYMR1 but short").expect("written");
+        assert!(matches!(
+            ReplayBuffer::load(&garbage),
+            Err(RlError::Record { .. })
+        ));
+        std::fs::remove_file(&garbage).ok();
     }
 
     #[test]
