@@ -261,16 +261,16 @@ pub fn run(args: &BenchEnvArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             }
         }
     }
-    let report = render(
+    let report = render(&Report {
         args,
-        &specs[0],
+        spec: &specs[0],
         threads,
-        &runs,
-        &breakdown,
-        &controller,
-        &compare,
-        (&load_start, &load_end),
-    );
+        runs: &runs,
+        breakdown: &breakdown,
+        controller: &controller,
+        compare: &compare,
+        load: (&load_start, &load_end),
+    });
     write_atomic(&args.out, report.as_bytes())?;
     eprintln!("bench env: wrote {}", args.out.display());
     Ok(())
@@ -565,16 +565,30 @@ fn reasons_text(reasons: &[usize; EndReason::ALL.len()]) -> String {
     parts.join(", ")
 }
 
-fn render(
-    args: &BenchEnvArgs,
-    spec: &EnvSpec,
+/// Everything the report shows.
+struct Report<'a> {
+    args: &'a BenchEnvArgs,
+    spec: &'a EnvSpec,
     threads: usize,
-    runs: &[Run],
-    b: &Breakdown,
-    controller: &[ControllerRow],
-    compare: &[CompareRow],
-    (load_start, load_end): (&Option<String>, &Option<String>),
-) -> String {
+    runs: &'a [Run],
+    breakdown: &'a Breakdown,
+    controller: &'a [ControllerRow],
+    compare: &'a [CompareRow],
+    /// Load average at the start and the end of the timed runs.
+    load: (&'a Option<String>, &'a Option<String>),
+}
+
+fn render(r: &Report<'_>) -> String {
+    let Report {
+        args,
+        spec,
+        threads,
+        runs,
+        breakdown: b,
+        controller,
+        compare,
+        load: (load_start, load_end),
+    } = *r;
     let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
     let na = || "n/a".to_string();
     let mut s = String::new();
