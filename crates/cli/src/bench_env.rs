@@ -40,7 +40,8 @@ const ROBOTS: [(&str, &str); 6] = [
 /// Swept samples of the standard set's swept rows.
 const SUITE_SWEPT: usize = 8;
 
-/// Random-action steps per robot and task of the thesis-vs-fast comparison.
+/// Random-action steps per robot and task of the thesis-vs-fast comparison (at most
+/// `--steps`).
 const COMPARE_STEPS: usize = 5_000;
 
 /// Which IK preset.
@@ -257,7 +258,13 @@ pub fn run(args: &BenchEnvArgs, out: &mut dyn Write) -> anyhow::Result<()> {
                 let file = dir.join(format!("{stem}.toml"));
                 let a = load_spec(&file, config(task, IkPreset::Thesis, 0))?;
                 let b = load_spec(&file, config(task, IkPreset::Fast, 0))?;
-                compare.push(compare_presets(&a, &b, label, args.seed, COMPARE_STEPS));
+                compare.push(compare_presets(
+                    &a,
+                    &b,
+                    label,
+                    args.seed,
+                    COMPARE_STEPS.min(args.steps),
+                ));
             }
         }
     }
@@ -737,12 +744,11 @@ fn render(r: &Report<'_>) -> String {
         let _ = writeln!(
             s,
             "\n## Thesis vs fast preset, the same random actions\n\n\
-             Each robot and task stepped {} times with both presets in lockstep (uniformly random \
+             Each robot and task stepped with both presets in lockstep (uniformly random \
              actions, both reset together whenever either episode ends). A step's outcome is \
              its terminated and truncated flags and reason. From a warm start a 4 cm step has \
              one nearby solution; on the 7-joint arms the two solvers may drift apart in the \
-             null space, which the joint column shows.\n",
-            COMPARE_STEPS
+             null space, which the joint column shows.\n"
         );
         let _ = writeln!(
             s,
