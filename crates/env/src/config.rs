@@ -4,15 +4,15 @@
 //! ```toml
 //! [environment]
 //! task = "e1"                   # a [tasks.NAME] of the robot file: "e1", "e2" or a user's
-//! step_size = 0.04              # [m] per unit action and axis (the published runs; HEAD has 0.01)
+//! step_size = 0.04              # (m) per unit action and axis (the published runs; HEAD has 0.01)
 //! max_steps = 100               # time limit (TimeLimit wrapper) → truncated
 //! reward = "e1"                 # "e1" (Eq. 5.3) | "e2" (Eq. 5.4); default: "e2" if the task
 //!                               # has an obstacle, else "e1"
 //! obstacle_penalty = 0.01       # γ_O of Eq. 5.4
-//! success_distance = 0.01       # [m]; success when the distance is strictly below it
+//! success_distance = 0.01       # (m); success when the distance is strictly below it
 //! terminate_on_success = true   # false: success is reported but the episode goes on (Fetch)
 //! profile = "quintic"           # per-step joint profile: "quintic" (training runs) | "trapezoidal" (HEAD)
-//! step_duration = 0.1           # [s] of one step's joint motion
+//! step_duration = 0.1           # (s) of one step's joint motion
 //! swept_samples = 0             # beyond the thesis: also check collisions at this many
 //!                               # intermediate samples of each step's joint motion
 //! normalize_observations = false  # positions and goals to [-1, 1] over the Search box
@@ -176,7 +176,7 @@ pub struct EnvConfig {
     pub reward: Option<RewardKind>,
     /// γ_O of the E2 reward (0.01).
     pub obstacle_penalty: f64,
-    /// Success when the end-effector is strictly closer than this to the target [m] (0.01).
+    /// Success when the end-effector is strictly closer than this to the target (m) (0.01).
     pub success_distance: f64,
     /// End the episode (terminated) on success (true). False: `is_success` is still reported
     /// but the episode runs on to the time limit or a failure.
@@ -185,7 +185,7 @@ pub struct EnvConfig {
     pub ik: IkConfig,
     /// Per-step joint profile (quintic).
     pub profile: JointProfile,
-    /// Duration of one step's joint motion [s] (0.1); the velocity observation is the mean
+    /// Duration of one step's joint motion (s) (0.1); the velocity observation is the mean
     /// over it.
     pub step_duration: f64,
     /// Intermediate samples of each step's joint motion checked for collisions besides its

@@ -92,7 +92,7 @@ pub struct StepInfo {
     pub truncation: Option<EndReason>,
     /// The truncation came from a swept sample along the motion, not from its end.
     pub swept: bool,
-    /// Distance from the end-effector to the target after the step [m].
+    /// Distance from the end-effector to the target after the step (m).
     pub distance: f64,
     /// LM updates the step's IK took (0 when it did not solve).
     pub ik_iterations: u32,
@@ -347,14 +347,14 @@ impl Env {
         self.observation()
     }
 
-    /// Starts an episode with a given target [m] (the thesis's fixed `T`).
+    /// Starts an episode with a given target (m) (the thesis's fixed `T`).
     pub fn reset_with_target(&mut self, goal: [f64; 3]) -> [f32; OBS_LEN] {
         self.state.reset_to(&self.spec, Vector3::from(goal));
         self.observation()
     }
 
     /// Puts the environment in a constructed state: joints `q` (the end-effector follows by
-    /// FK), target `goal` [m], step count `steps`, zero velocity. For tests and debugging.
+    /// FK), target `goal` (m), step count `steps`, zero velocity. For tests and debugging.
     ///
     /// # Errors
     /// [`EnvError::Buffer`] when `q` has the wrong length.
@@ -393,11 +393,11 @@ impl Env {
     pub fn joints(&self) -> &[f64] {
         &self.state.q
     }
-    /// End-effector position [m] (f64).
+    /// End-effector position (m) (f64).
     pub fn position(&self) -> [f64; 3] {
         self.state.p.into()
     }
-    /// Target [m] (f64).
+    /// Target (m) (f64).
     pub fn goal(&self) -> [f64; 3] {
         self.state.goal.into()
     }

@@ -17,8 +17,8 @@
 //!
 //! | range | key | content |
 //! |---|---|---|
-//! | `0..3` | `observation` | end-effector position p [m] |
-//! | `3..6` | `observation` | its mean linear velocity over the step, Δp / step_duration [m/s] |
+//! | `0..3` | `observation` | end-effector position p (m) |
+//! | `3..6` | `observation` | its mean linear velocity over the step, Δp / step_duration (m/s) |
 //! | `6..9` | `achieved_goal` | p |
 //! | `9..12` | `desired_goal` | the target |
 //!

@@ -164,7 +164,7 @@ impl EnvSpec {
     pub fn home_rotation(&self) -> &Rotation3<f64> {
         &self.home_rotation
     }
-    /// The end-effector position at the home [m].
+    /// The end-effector position at the home (m).
     pub fn home_position(&self) -> Vector3<f64> {
         self.home_position
     }

@@ -4,7 +4,7 @@
 //! ```toml
 //! [tasks.e2]
 //! home = "e2"                                                  # a name from [homes]
-//! search = { center = [0.325, 0.0, 0.17], size = [0.2, 0.35, 0.3] }   # world frame [m]
+//! search = { center = [0.325, 0.0, 0.17], size = [0.2, 0.35, 0.3] }   # world frame (m)
 //! target = { center = [0.325, 0.1, 0.1], size = [0.125, 0.1, 0.125] }
 //! obstacle = { center = [0.325, -0.1, 0.2], radius = 0.015 }   # optional; or size = [..]
 //! source = "where the numbers come from"                       # optional
@@ -162,7 +162,7 @@ impl Task {
         Ok(out)
     }
 
-    /// The home's end-effector position [m] (world frame).
+    /// The home's end-effector position (m) (world frame).
     pub fn home_position(&self, robot: &Robot) -> Vector3<f64> {
         fk(robot, &self.home)
             .map(|p| p.translation.vector)

@@ -218,12 +218,12 @@ impl VecEnv {
         &self.states[i].q
     }
 
-    /// Target of environment `i` [m].
+    /// Target of environment `i` (m).
     pub fn goal(&self, i: usize) -> [f64; 3] {
         self.states[i].goal.into()
     }
 
-    /// End-effector position of environment `i` [m].
+    /// End-effector position of environment `i` (m).
     pub fn position(&self, i: usize) -> [f64; 3] {
         self.states[i].p.into()
     }
