@@ -106,6 +106,8 @@ struct Run {
     swept: usize,
     steps: usize,
     seconds: f64,
+    /// On-CPU and waiting-for-a-CPU seconds of this process's threads during the run.
+    cpu: Option<(f64, f64)>,
     episodes: usize,
     successes: usize,
     length_sum: u64,
@@ -118,6 +120,19 @@ struct Run {
 impl Run {
     fn steps_per_second(&self) -> f64 {
         self.steps as f64 / self.seconds
+    }
+    /// Steps per second of CPU time actually received: what the machine gives per core
+    /// when nothing else runs (less the parallel overhead).
+    fn steps_per_cpu_second(&self) -> Option<f64> {
+        self.cpu
+            .filter(|c| c.0 > 0.0)
+            .map(|c| self.steps as f64 / c.0)
+    }
+    /// Share of the threads' time spent waiting for a CPU (other processes' load).
+    fn wait_share(&self) -> Option<f64> {
+        self.cpu
+            .filter(|c| c.0 + c.1 > 0.0)
+            .map(|c| c.1 / (c.0 + c.1))
     }
     fn success_rate(&self) -> f64 {
         self.successes as f64 / self.episodes.max(1) as f64
@@ -293,6 +308,7 @@ fn time_run(spec: &Arc<EnvSpec>, n: usize, batch_steps: usize, seed: u64) -> any
         swept: spec.config().swept_samples,
         steps: n * batch_steps,
         seconds: 0.0,
+        cpu: None,
         episodes: 0,
         successes: 0,
         length_sum: 0,
@@ -307,6 +323,7 @@ fn time_run(spec: &Arc<EnvSpec>, n: usize, batch_steps: usize, seed: u64) -> any
         env.step(&actions, &mut batch)?;
     }
     let mut env = VecEnv::new(spec.clone(), n, seed);
+    let cpu0 = cpu_times();
     let t0 = Instant::now();
     for _ in 0..batch_steps {
         random_actions(&mut rng, &mut actions);
@@ -326,7 +343,21 @@ fn time_run(spec: &Arc<EnvSpec>, n: usize, batch_steps: usize, seed: u64) -> any
         }
     }
     run.seconds = t0.elapsed().as_secs_f64();
+    run.cpu = cpu0.zip(cpu_times()).map(|(a, b)| (b.0 - a.0, b.1 - a.1));
     Ok(run)
+}
+
+/// On-CPU and waiting-for-a-CPU seconds summed over this process's threads (Linux
+/// `/proc/self/task/*/schedstat`), or `None` where that is not available.
+fn cpu_times() -> Option<(f64, f64)> {
+    let (mut run, mut wait) = (0u64, 0u64);
+    for entry in std::fs::read_dir("/proc/self/task").ok()? {
+        let text = std::fs::read_to_string(entry.ok()?.path().join("schedstat")).ok()?;
+        let mut fields = text.split_whitespace();
+        run += fields.next()?.parse::<u64>().ok()?;
+        wait += fields.next()?.parse::<u64>().ok()?;
+    }
+    Some((run as f64 * 1e-9, wait as f64 * 1e-9))
 }
 
 fn is_ik_reason(r: EndReason) -> bool {
@@ -357,6 +388,9 @@ fn json(
         "steps": run.steps,
         "seconds": run.seconds,
         "steps_per_second": run.steps_per_second(),
+        "cpu_seconds": run.cpu.map(|c| c.0),
+        "steps_per_cpu_second": run.steps_per_cpu_second(),
+        "cpu_wait_share": run.wait_share(),
         "episodes": run.episodes,
         "success_rate": run.success_rate(),
         "mean_episode_length": run.mean_length(),
@@ -632,17 +666,21 @@ fn render(r: &Report<'_>) -> String {
          E < 1e-20; both reject singular (σ_min < 1e-10), self-colliding and obstacle-touching \
          solutions. Swept = collisions also checked at that many equally spaced times inside \
          each step's quintic joint motion. Episodes end by leaving the Search box most of the \
-         time under random actions, so about one step in ten solves no IK.\n"
+         time under random actions, so about one step in ten solves no IK. Wall-clock steps/s \
+         depend on what else runs; steps per CPU-second count only the CPU time this process's \
+         threads received (Linux schedstat), and the time they spent waiting for a CPU shows \
+         how contended the machine was.\n"
     );
     let _ = writeln!(
         s,
-        "| configuration | steps/s | µs per step and thread | episodes | success | mean length | mean LM iterations per solved step | end reasons |"
+        "| configuration | steps/s (wall clock) | steps per CPU-second | × {threads} threads (idle-machine estimate) | time waiting for a CPU | episodes | success | mean length | mean LM iterations per solved step | end reasons |"
     );
-    let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---:|---|");
+    let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|");
+    let opt = |v: Option<f64>, f: &dyn Fn(f64) -> String| v.map_or_else(|| "n/a".into(), f);
     for r in runs {
         let _ = writeln!(
             s,
-            "| {} preset{} | {:.0} | {:.2} | {} | {:.2} % | {:.2} | {:.1} | {} |",
+            "| {} preset{} | {:.0} | {} | {} | {} | {} | {:.2} % | {:.2} | {:.1} | {} |",
             r.preset.name(),
             if r.swept > 0 {
                 format!(", swept {}", r.swept)
@@ -650,7 +688,12 @@ fn render(r: &Report<'_>) -> String {
                 String::new()
             },
             r.steps_per_second(),
-            threads as f64 * 1e6 / r.steps_per_second(),
+            opt(r.steps_per_cpu_second(), &|v| format!("{v:.0}")),
+            opt(r.steps_per_cpu_second(), &|v| format!(
+                "{:.0}",
+                v * threads as f64
+            )),
+            opt(r.wait_share(), &|v| format!("{:.0} %", 100.0 * v)),
             r.episodes,
             100.0 * r.success_rate(),
             r.mean_length(),
