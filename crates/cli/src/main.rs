@@ -11,10 +11,12 @@ mod check_cmd;
 mod collision_cmd;
 mod csv;
 mod error;
+mod eval_cmd;
 mod files;
 mod fk_cmd;
 mod ik_cmd;
 mod rollout_cmd;
+mod train_cmd;
 mod urdf_cmd;
 mod workspace_cmd;
 
@@ -51,6 +53,10 @@ enum Command {
     /// Episodes of an experiment's reach environment with a scripted policy (CSV: episode,
     /// return, length, success, end reason).
     Rollout(rollout_cmd::RolloutArgs),
+    /// Train an agent on an experiment (default: UR3, E1, TD3) into a run directory.
+    Train(train_cmd::TrainArgs),
+    /// The thesis's prediction test on a trained run (JSON, then a Markdown row).
+    Eval(eval_cmd::EvalArgs),
     /// Benchmarks that reproduce the thesis's tables and write a Markdown report.
     Bench {
         #[command(subcommand)]
@@ -93,6 +99,8 @@ fn main() -> ExitCode {
         Command::Rollout(args) => rollout_cmd::run(args, &mut out),
         Command::Collision { what } => collision_cmd::run(what, &mut out),
         Command::Check(args) => check_cmd::run(args, &mut out),
+        Command::Train(args) => train_cmd::run(args, &mut out),
+        Command::Eval(args) => eval_cmd::run(args, &mut out),
     }
     .and_then(|()| out.flush().map_err(anyhow::Error::from));
     match result {

@@ -76,13 +76,18 @@ pub mod her;
 pub mod mlp;
 pub mod noise;
 pub mod polyak;
+pub mod reach;
 pub mod record;
 pub mod replay;
 pub mod rng;
+pub mod run;
 pub mod sac;
+pub mod schema;
 pub mod td3;
 pub mod temperature;
+pub mod tensorboard;
 pub mod tensors;
+pub mod trainer;
 pub mod vec_env;
 
 pub use algorithm::{Agent, AgentState, Losses, OffPolicyAlgorithm, Schedule, TrainFreq};

@@ -1,0 +1,113 @@
+//! `armgym train [EXPERIMENT.toml] [--set section.key=value]… [--resume RUN_DIR] [--steps N]`:
+//! trains an agent on an experiment (default: the embedded UR3 / E1 / TD3 experiment,
+//! `experiments/ur3_e1_td3.toml`) into `results/<experiment>/<run-id>/`, and prints the
+//! thesis's training summary as JSON.
+
+use crate::error::InputError;
+use armgym_rl::run::{self, RunError};
+use armgym_rl::schema::apply_override;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// The experiment `armgym train` runs without a file.
+pub const DEFAULT_EXPERIMENT: &str = include_str!("../../../experiments/ur3_e1_td3.toml");
+
+/// Arguments of `armgym train`.
+#[derive(clap::Args, Debug)]
+pub struct TrainArgs {
+    /// Experiment file; without it, the embedded UR3 / E1 / TD3 experiment.
+    pub experiment: Option<PathBuf>,
+    /// Override a value: `section.key=value` (value as TOML; recorded in config.toml).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Continue the run in this directory from its newest checkpoint.
+    #[arg(long, value_name = "RUN_DIR", conflicts_with = "experiment")]
+    pub resume: Option<PathBuf>,
+    /// Total time steps (overrides training.total_timesteps).
+    #[arg(long)]
+    pub steps: Option<u64>,
+    /// Run directory (default `<logging.dir>/<experiment>/seed<S>-<unix time>`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+fn input(e: impl std::fmt::Display) -> anyhow::Error {
+    InputError(e.to_string()).into()
+}
+
+fn run_error(e: RunError) -> anyhow::Error {
+    match e {
+        RunError::Config(m) => input(m),
+        RunError::Train(t) => anyhow::Error::from(t),
+    }
+}
+
+/// Runs the command.
+pub fn run(args: &TrainArgs, out: &mut dyn Write) -> anyhow::Result<()> {
+    let (mut doc, file, name, run_dir): (toml::Table, PathBuf, String, Option<PathBuf>) =
+        match &args.resume {
+            Some(dir) => {
+                let file = dir.join("config.toml");
+                let text = std::fs::read_to_string(&file)
+                    .map_err(|e| input(format!("{}: cannot read: {e}", file.display())))?;
+                let doc =
+                    toml::from_str(&text).map_err(|e| input(format!("{}: {e}", file.display())))?;
+                (doc, file, String::new(), Some(dir.clone()))
+            }
+            None => {
+                let (text, file) = match &args.experiment {
+                    Some(f) => (
+                        std::fs::read_to_string(f)
+                            .map_err(|e| input(format!("{}: cannot read: {e}", f.display())))?,
+                        f.clone(),
+                    ),
+                    None => (
+                        DEFAULT_EXPERIMENT.to_string(),
+                        PathBuf::from("experiments/ur3_e1_td3.toml"),
+                    ),
+                };
+                let doc =
+                    toml::from_str(&text).map_err(|e| input(format!("{}: {e}", file.display())))?;
+                let name = file
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| "experiment".into());
+                (doc, file, name, args.out.clone())
+            }
+        };
+    for s in &args.set {
+        apply_override(&mut doc, s).map_err(input)?;
+    }
+    if let Some(steps) = args.steps {
+        apply_override(&mut doc, &format!("training.total_timesteps={steps}")).map_err(input)?;
+    }
+    let resolved = run::resolve(doc, &file).map_err(input)?;
+    let run_dir = run_dir.unwrap_or_else(|| {
+        let secs = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.as_secs())
+            .unwrap_or(0);
+        let id = format!("seed{}-{secs}", resolved.run.training.seed);
+        run::default_run_dir(&resolved, &name, &id)
+    });
+    run::set_threads(resolved.run.training.threads);
+    if args.resume.is_some() && !(args.set.is_empty() && args.steps.is_none()) {
+        // Record the overrides of the resumed session too.
+        let text = toml::to_string(&resolved.document)?;
+        crate::files::write_atomic(&run_dir.join("config.toml"), text.as_bytes())?;
+    }
+    eprintln!("armgym train: run directory {}", run_dir.display());
+    let summary =
+        run::train(&resolved, &run_dir, args.resume.is_some(), true).map_err(run_error)?;
+    let mut json = serde_json::to_value(&summary)?;
+    json["run_dir"] = serde_json::Value::String(run_dir.display().to_string());
+    writeln!(out, "{}", serde_json::to_string_pretty(&json)?)?;
+    Ok(())
+}
+
+/// Reads `RUN_DIR` for the other commands.
+pub fn load(
+    run_dir: &Path,
+) -> anyhow::Result<(run::Resolved, Box<dyn armgym_rl::OffPolicyAlgorithm>)> {
+    run::load_run(run_dir).map_err(run_error)
+}

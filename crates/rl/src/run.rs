@@ -1,0 +1,197 @@
+//! A training run from an experiment document: resolving the configuration, the run
+//! directory (`<logging.dir>/<experiment>/<run-id>/` with the resolved `config.toml`),
+//! building environments and agent, training, resuming, and loading a trained agent.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use armgym_env::{Experiment, RewardKind};
+
+use crate::algorithm::OffPolicyAlgorithm;
+use crate::reach::ReachVecEnv;
+use crate::schema::RunConfig;
+use crate::trainer::{latest_checkpoint, TrainError, TrainSummary, Trainer, TrainerConfig};
+use crate::vec_env::VecEnv;
+
+/// A resolved experiment: the document (overrides applied), the robot and environment, and
+/// the agents' sections.
+#[derive(Clone, Debug)]
+pub struct Resolved {
+    /// The whole document as it will be written to `config.toml`.
+    pub document: toml::Table,
+    /// Robot and environment.
+    pub experiment: Experiment,
+    /// Agent, training, logging.
+    pub run: RunConfig,
+}
+
+/// Resolves an experiment document read from `file` (which anchors a relative robot path).
+///
+/// # Errors
+/// A message naming the file and the bad key.
+pub fn resolve(mut document: toml::Table, file: &Path) -> Result<Resolved, String> {
+    let text = toml::to_string(&document).map_err(|e| e.to_string())?;
+    let experiment = Experiment::parse(&text, file).map_err(|e| e.to_string())?;
+    // Record the robot file as found, so `config.toml` in a run directory resolves it too.
+    if let Some(toml::Value::Table(robot)) = document.get_mut("robot") {
+        robot.insert(
+            "file".into(),
+            toml::Value::String(experiment.robot_file.display().to_string()),
+        );
+    }
+    let run = RunConfig::from_sections(&experiment.agent_sections)
+        .map_err(|e| format!("{}: {e}", file.display()))?;
+    Ok(Resolved {
+        document,
+        experiment,
+        run,
+    })
+}
+
+/// The environment definition of a resolved experiment.
+///
+/// # Errors
+/// The environment crate's message.
+pub fn env_spec(resolved: &Resolved) -> Result<Arc<armgym_env::EnvSpec>, String> {
+    resolved
+        .experiment
+        .spec()
+        .map(Arc::new)
+        .map_err(|e| e.to_string())
+}
+
+/// The summary criterion: `training.criterion`, else 0.98 for E1 and 0.80 for E2.
+pub fn criterion(resolved: &Resolved, spec: &armgym_env::EnvSpec) -> f64 {
+    resolved
+        .run
+        .training
+        .criterion
+        .unwrap_or(match spec.reward_kind() {
+            RewardKind::E1 => 0.98,
+            RewardKind::E2 => 0.80,
+        })
+}
+
+/// A fresh agent for a resolved experiment.
+///
+/// # Errors
+/// Invalid agent settings.
+pub fn build_agent(
+    resolved: &Resolved,
+    env: &ReachVecEnv,
+) -> crate::Result<Box<dyn OffPolicyAlgorithm>> {
+    let s = env.spec();
+    resolved.run.algorithm.build(
+        s.flat_obs_dim(),
+        s.act_dim,
+        resolved.run.training.seed,
+        &crate::default_device(),
+    )
+}
+
+/// Sets the size of rayon's global pool (environments and Burn's CPU backend) once.
+pub fn set_threads(threads: usize) {
+    if threads > 0 {
+        let _ = armgym_env::rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build_global();
+    }
+}
+
+/// Trains a resolved experiment in `run_dir`, or resumes the run there when `resume`.
+/// A fresh run writes `config.toml` first.
+///
+/// # Errors
+/// [`TrainError`] (a non-finite loss names the time step), or a configuration message.
+pub fn train(
+    resolved: &Resolved,
+    run_dir: &Path,
+    resume: bool,
+    progress: bool,
+) -> Result<TrainSummary, RunError> {
+    let spec = env_spec(resolved).map_err(RunError::Config)?;
+    let t = &resolved.run.training;
+    let checkpoint = if resume {
+        Some(latest_checkpoint(run_dir).ok_or_else(|| {
+            RunError::Config(format!(
+                "{}: no checkpoint to resume from (checkpoints/step_*)",
+                run_dir.display()
+            ))
+        })?)
+    } else {
+        std::fs::create_dir_all(run_dir)
+            .map_err(|e| RunError::Config(format!("{}: cannot create: {e}", run_dir.display())))?;
+        let text = toml::to_string(&resolved.document).expect("a TOML table serialises");
+        crate::record::write_atomic(&run_dir.join("config.toml"), text.as_bytes())
+            .map_err(|e| RunError::Train(e.into()))?;
+        None
+    };
+    let mut env = ReachVecEnv::new(spec.clone(), t.n_envs, t.seed);
+    let mut eval_env =
+        (t.eval_every > 0).then(|| ReachVecEnv::new(spec.clone(), t.eval_episodes, t.seed));
+    let mut agent = build_agent(resolved, &env).map_err(|e| RunError::Config(e.to_string()))?;
+    let config = TrainerConfig {
+        total_timesteps: t.total_timesteps,
+        seed: t.seed,
+        eval_every: t.eval_every,
+        checkpoint_every: t.checkpoint_every,
+        log_interval: t.log_interval,
+        criterion: criterion(resolved, &spec),
+        her: resolved.run.her,
+        save_replay: t.save_replay,
+        csv: resolved.run.logging.csv,
+        tensorboard: resolved.run.logging.tensorboard,
+        progress,
+    };
+    let mut trainer = Trainer::new(
+        config,
+        run_dir,
+        agent.as_mut(),
+        &mut env,
+        eval_env.as_mut(),
+        checkpoint.as_deref(),
+    )?;
+    Ok(trainer.train()?)
+}
+
+/// Loads the newest checkpoint's agent of a run directory, with its resolved experiment.
+///
+/// # Errors
+/// A message naming what is missing or invalid.
+pub fn load_run(run_dir: &Path) -> Result<(Resolved, Box<dyn OffPolicyAlgorithm>), RunError> {
+    let config = run_dir.join("config.toml");
+    let text = std::fs::read_to_string(&config)
+        .map_err(|e| RunError::Config(format!("{}: cannot read: {e}", config.display())))?;
+    let doc: toml::Table = toml::from_str(&text)
+        .map_err(|e| RunError::Config(format!("{}: {e}", config.display())))?;
+    let resolved = resolve(doc, &config).map_err(RunError::Config)?;
+    let spec = env_spec(&resolved).map_err(RunError::Config)?;
+    let env = ReachVecEnv::new(spec, 1, 0);
+    let mut agent = build_agent(&resolved, &env).map_err(|e| RunError::Config(e.to_string()))?;
+    let ckpt = latest_checkpoint(run_dir).ok_or_else(|| {
+        RunError::Config(format!(
+            "{}: no checkpoint (checkpoints/step_*)",
+            run_dir.display()
+        ))
+    })?;
+    agent
+        .load(&ckpt.join("agent"))
+        .map_err(|e| RunError::Train(e.into()))?;
+    Ok((resolved, agent))
+}
+
+/// The default run directory `<logging.dir>/<name>/<run-id>`.
+pub fn default_run_dir(resolved: &Resolved, name: &str, run_id: &str) -> PathBuf {
+    resolved.run.logging.dir.join(name).join(run_id)
+}
+
+/// What a run can fail with: bad input (exit code 2 in the CLI) or a failure while training.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The configuration or a path the user gave.
+    #[error("{0}")]
+    Config(String),
+    /// Training failed.
+    #[error(transparent)]
+    Train(#[from] TrainError),
+}
