@@ -347,6 +347,36 @@ fn time_run(spec: &Arc<EnvSpec>, n: usize, batch_steps: usize, seed: u64) -> any
     Ok(run)
 }
 
+/// This thread's on-CPU seconds (Linux `/proc/thread-self/schedstat`).
+fn thread_cpu() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: u64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns as f64 * 1e-9)
+}
+
+/// Times a single-threaded loop by the CPU time the thread received (so other processes'
+/// load does not count), or by the wall clock where that is not available.
+#[derive(Clone, Copy)]
+struct Stopwatch {
+    wall: Instant,
+    cpu: Option<f64>,
+}
+
+impl Stopwatch {
+    fn start() -> Stopwatch {
+        Stopwatch {
+            wall: Instant::now(),
+            cpu: thread_cpu(),
+        }
+    }
+    fn seconds(&self) -> f64 {
+        match (self.cpu, thread_cpu()) {
+            (Some(a), Some(b)) => b - a,
+            _ => self.wall.elapsed().as_secs_f64(),
+        }
+    }
+}
+
 /// On-CPU and waiting-for-a-CPU seconds summed over this process's threads (Linux
 /// `/proc/self/task/*/schedstat`), or `None` where that is not available.
 fn cpu_times() -> Option<(f64, f64)> {
@@ -433,10 +463,10 @@ fn breakdown(spec: &Arc<EnvSpec>, seed: u64, steps: usize) -> Breakdown {
     let robot = spec.robot();
     let opts: InformedIkOptions = *spec.ik_options();
     let mut scratch = CollisionScratch::default();
-    let per = |t: Instant, n: usize| t.elapsed().as_secs_f64() * 1e6 / n.max(1) as f64;
+    let per = |t: Stopwatch, n: usize| t.seconds() * 1e6 / n.max(1) as f64;
     let mut iterations = 0usize;
     let mut solved = Vec::with_capacity(problems.len());
-    let t = Instant::now();
+    let t = Stopwatch::start();
     for (q, target) in &problems {
         if let Ok(r) = ik(robot, target, q, &opts.ik) {
             iterations += r.iterations;
@@ -444,7 +474,7 @@ fn breakdown(spec: &Arc<EnvSpec>, seed: u64, steps: usize) -> Breakdown {
         }
     }
     let t_ik = per(t, problems.len());
-    let t = Instant::now();
+    let t = Stopwatch::start();
     for (q, target) in &problems {
         black_box(
             informed_ik(
@@ -460,7 +490,7 @@ fn breakdown(spec: &Arc<EnvSpec>, seed: u64, steps: usize) -> Breakdown {
         );
     }
     let t_informed = per(t, problems.len());
-    let t = Instant::now();
+    let t = Stopwatch::start();
     for q in &solved {
         black_box(
             check_configuration(
@@ -475,20 +505,20 @@ fn breakdown(spec: &Arc<EnvSpec>, seed: u64, steps: usize) -> Breakdown {
         );
     }
     let t_checks = per(t, solved.len());
-    let t = Instant::now();
+    let t = Stopwatch::start();
     for q in &solved {
         if let Ok(j) = jacobian(robot, q) {
             black_box(singularity(robot, &j));
         }
     }
     let t_svd = per(t, solved.len());
-    let t = Instant::now();
+    let t = Stopwatch::start();
     for q in &solved {
         black_box(fk(robot, q).ok());
     }
     let t_fk = per(t, solved.len());
     let mut env = Env::new(spec.clone(), seed, 0);
-    let t = Instant::now();
+    let t = Stopwatch::start();
     for a in &actions {
         let s = env.step(*a);
         if s.terminated || s.truncated {
@@ -723,20 +753,32 @@ fn render(r: &Report<'_>) -> String {
     let _ = writeln!(s, "| PyBullet PandaReach (panda-gym) | ≈ 870 |");
     let _ = writeln!(
         s,
-        "\n## Where a step's time goes (one thread, {} {}, thesis configuration of the first row)\n\n\
+        "\n## Where a step's time goes (one thread, {} {}, {} preset{})\n\n\
          The IK problems (start joints, commanded pose) of {} random-action steps that stayed in \
-         the Search box, replayed one by one; \"whole step\" replays the same actions through \
-         the environment (including the steps that leave the box and the resets).\n",
+         the Search box, replayed one by one and timed by the CPU time the thread received; \
+         \"whole step\" replays the same actions through the environment (including the steps \
+         that leave the box and the resets).\n",
         spec.robot().name(),
         spec.config().task,
+        spec.config().ik.preset.name(),
+        if spec.config().swept_samples > 0 {
+            format!(", swept {}", spec.config().swept_samples)
+        } else {
+            String::new()
+        },
         b.problems
     );
-    let _ = writeln!(s, "| part | µs per call |");
+    let _ = writeln!(s, "| part | µs of CPU time per call |");
     let _ = writeln!(s, "|---|---:|");
     let _ = writeln!(
         s,
         "| LM solve alone (waypoints, {:.1} iterations on average) | {:.2} |",
         b.iterations, b.ik
+    );
+    let _ = writeln!(
+        s,
+        "| one LM iteration (solve / iterations: link frames, pose error, Jacobian, 6×6 Cholesky) | {:.3} |",
+        b.ik / b.iterations.max(1e-9)
     );
     let _ = writeln!(
         s,
