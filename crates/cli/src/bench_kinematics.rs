@@ -253,7 +253,7 @@ pub fn run(args: &BenchKinematicsArgs, out: &mut dyn Write) -> anyhow::Result<()
 
     let report = render(args, &sizes, &dir, &fk_rows, &traj_rows, &step_rows)?;
     out.write_all(report.as_bytes())?;
-    write_atomic(&args.out, &report)?;
+    crate::files::write_atomic(&args.out, report.as_bytes())?;
     eprintln!("bench kinematics: wrote {}", args.out.display());
     Ok(())
 }
@@ -912,28 +912,6 @@ fn render(
         }
     }
     Ok(s)
-}
-
-/// Writes `text` to `path` through a temporary file in the same directory and a rename, so a
-/// reader never sees a half-written report.
-fn write_atomic(path: &Path, text: &str) -> anyhow::Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    std::fs::create_dir_all(&dir)
-        .map_err(|e| anyhow::anyhow!("{}: cannot create directory: {e}", dir.display()))?;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "report.md".into());
-    let tmp = dir.join(format!(".{name}.tmp.{}", std::process::id()));
-    std::fs::write(&tmp, text)
-        .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        anyhow::anyhow!("{}: cannot write: {e}", path.display())
-    })
 }
 
 #[cfg(test)]
