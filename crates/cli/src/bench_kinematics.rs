@@ -225,7 +225,7 @@ pub fn run(args: &BenchKinematicsArgs, out: &mut dyn Write) -> anyhow::Result<()
     if sizes.samples == 0 || sizes.repeats == 0 {
         return Err(InputError("--samples and --repeats must be at least 1".into()).into());
     }
-    let dir = robots_dir(args.robots_dir.as_deref());
+    let dir = crate::files::robots_dir(args.robots_dir.as_deref());
     let mut robots = Vec::with_capacity(ROBOTS.len());
     for t in &ROBOTS {
         robots.push(load_robot_and_model(&dir.join(format!("{}.toml", t.file)))?);
@@ -256,19 +256,6 @@ pub fn run(args: &BenchKinematicsArgs, out: &mut dyn Write) -> anyhow::Result<()
     crate::files::write_atomic(&args.out, report.as_bytes())?;
     eprintln!("bench kinematics: wrote {}", args.out.display());
     Ok(())
-}
-
-/// The robots directory: the option, else `./robots`, else the one next to this crate's
-/// sources (so the bench works from any directory of a checkout).
-fn robots_dir(opt: Option<&Path>) -> PathBuf {
-    if let Some(d) = opt {
-        return d.to_path_buf();
-    }
-    let local = PathBuf::from("robots");
-    if local.is_dir() {
-        return local;
-    }
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots")
 }
 
 /// Keeps the core busy for ~0.3 s before the first timing, so that it runs at the clock speed
