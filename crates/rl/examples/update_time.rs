@@ -35,12 +35,26 @@ fn cpu_ns() -> Option<u64> {
     text.split_whitespace().next()?.parse().ok()
 }
 
+/// Nanoseconds all threads of this process have spent on a CPU, and waiting for one
+/// (`schedstat` of every task): with both, a figure taken on a busy machine says how much of its
+/// wall time was other processes' doing.
+fn process_cpu_wait_ns() -> Option<(u64, u64)> {
+    let (mut cpu, mut wait) = (0, 0);
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let text = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
+        let mut fields = text.split_whitespace();
+        cpu += fields.next()?.parse::<u64>().ok()?;
+        wait += fields.next()?.parse::<u64>().ok()?;
+    }
+    Some((cpu, wait))
+}
+
 fn time(agent: &mut dyn OffPolicyAlgorithm, updates: usize) {
     let batch = random_batch(agent.schedule().batch_size);
     for _ in 0..10 {
         agent.update(&batch).expect("finite");
     }
-    let (start, cpu_start) = (Instant::now(), cpu_ns());
+    let (start, cpu_start, proc_start) = (Instant::now(), cpu_ns(), process_cpu_wait_ns());
     for _ in 0..updates {
         agent.update(&batch).expect("finite");
     }
@@ -49,8 +63,16 @@ fn time(agent: &mut dyn OffPolicyAlgorithm, updates: usize) {
         (Some(a), Some(b)) => format!("{:7.3} ms on CPU", (b - a) as f64 / updates as f64 / 1e6),
         _ => "CPU time unavailable".into(),
     };
+    let process = match (proc_start, process_cpu_wait_ns()) {
+        (Some(a), Some(b)) => format!(
+            ", all threads {:7.3} ms on CPU and {:7.3} ms waiting for one",
+            (b.0 - a.0) as f64 / updates as f64 / 1e6,
+            (b.1 - a.1) as f64 / updates as f64 / 1e6
+        ),
+        _ => String::new(),
+    };
     println!(
-        "{:<5} batch {} : {:7.3} ms wall, {cpu} per update (mean of {updates})",
+        "{:<5} batch {} : {:7.3} ms wall, main thread {cpu}{process} per update (mean of {updates})",
         agent.name(),
         batch.len,
         wall * 1e3
