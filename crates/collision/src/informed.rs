@@ -1,11 +1,11 @@
 //! "Informed" inverse kinematics (thesis 3.5, THESIS_CODE.md §5): Levenberg–Marquardt with
-//! waypoints and joint-limit handling, followed by the singularity, self-collision and
+//! waypoints and joint-limit handling, followed by the self-collision, singularity and
 //! obstacle tests on the solution, with the reason when it is rejected.
 
 use crate::{place_into, self_collision, CollisionModel, Obstacles, PlacedBoxes};
 use armgym_kinematics::{
-    ik, is_singular, jacobian_from_frames, link_frames_into, Frames, IkOptions, IkResult, IkStatus,
-    KinematicsError, Pose, Robot,
+    ik_into, is_singular, jacobian_from_frames, link_frames_into, Frames, IkOptions, IkResult,
+    IkStatus, KinematicsError, Pose, Robot,
 };
 
 /// The thesis's singularity test: some singular value of J within `1e-10` of zero.
@@ -98,8 +98,8 @@ pub struct CollisionScratch {
 }
 
 /// Outcome of [`informed_ik`]: the solver's result and every test's outcome, with the first
-/// reason (in the order solver, singularity, self-collision, obstacle — the thesis's order)
-/// in `failure`.
+/// reason in `failure`, in the thesis's order (THESIS_CODE.md §1.3): solver, self-collision,
+/// singularity, obstacle.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct InformedIkResult {
     /// The solver's result (its `q` is the configuration reached, also on failure).
@@ -131,27 +131,44 @@ pub fn check_configuration(
     scratch: &mut CollisionScratch,
 ) -> Result<ConfigurationCheck, KinematicsError> {
     link_frames_into(robot, q, &mut scratch.frames)?;
-    let jac = jacobian_from_frames(robot, &scratch.frames);
-    let singular =
-        opts.singular_threshold > 0.0 && is_singular(robot, &jac, opts.singular_threshold);
+    Ok(check_frames(robot, model, obstacles, opts, scratch))
+}
+
+/// [`check_configuration`] of the configuration whose link frames are already in
+/// `scratch.frames` (the solver leaves them there).
+fn check_frames(
+    robot: &Robot,
+    model: &CollisionModel,
+    obstacles: &Obstacles,
+    opts: &InformedIkOptions,
+    scratch: &mut CollisionScratch,
+) -> ConfigurationCheck {
     let need_boxes =
         opts.check_self_collision || (opts.check_obstacles && !obstacles.items.is_empty());
     if need_boxes {
         place_into(robot, model, &scratch.frames, &mut scratch.placed);
     }
-    Ok(ConfigurationCheck {
-        self_collision: if opts.check_self_collision {
-            self_collision(&scratch.placed, &model.pairs)
-        } else {
-            None
-        },
-        obstacle: if opts.check_obstacles {
-            obstacles.collides(&scratch.placed)
-        } else {
-            None
-        },
+    let self_collision = if opts.check_self_collision {
+        self_collision(&scratch.placed, &model.pairs)
+    } else {
+        None
+    };
+    let singular = opts.singular_threshold > 0.0
+        && is_singular(
+            robot,
+            &jacobian_from_frames(robot, &scratch.frames),
+            opts.singular_threshold,
+        );
+    let obstacle = if opts.check_obstacles {
+        obstacles.collides(&scratch.placed)
+    } else {
+        None
+    };
+    ConfigurationCheck {
+        self_collision,
+        obstacle,
         singular,
-    })
+    }
 }
 
 /// Solves `fk(q) = target` from `q0` with `opts.ik` and tests the configuration reached.
@@ -170,7 +187,8 @@ pub fn informed_ik(
     opts: &InformedIkOptions,
     scratch: &mut CollisionScratch,
 ) -> Result<InformedIkResult, KinematicsError> {
-    let r = ik(robot, target, q0, &opts.ik)?;
+    // The solver leaves the link frames of `r.q` in the scratch: the checks start from them.
+    let r = ik_into(robot, target, q0, &opts.ik, &mut scratch.frames)?;
     let solver_failure = match r.status {
         IkStatus::Converged => None,
         IkStatus::NotConverged => Some(IkFailure::NotConverged),
@@ -180,15 +198,15 @@ pub fn informed_ik(
         }
     };
     let check = if r.q.iter().all(|v| v.is_finite()) {
-        check_configuration(robot, model, obstacles, &r.q, opts, scratch)?
+        check_frames(robot, model, obstacles, opts, scratch)
     } else {
         ConfigurationCheck::default()
     };
     let failure = solver_failure
-        .or(check.singular.then_some(IkFailure::Singular))
         .or(check
             .self_collision
             .map(|pair| IkFailure::SelfCollision { pair }))
+        .or(check.singular.then_some(IkFailure::Singular))
         .or(check
             .obstacle
             .map(|(collider, obstacle)| IkFailure::Obstacle { collider, obstacle }));

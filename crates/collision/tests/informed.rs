@@ -3,10 +3,12 @@
 mod common;
 
 use armgym_collision::{
-    colliding_pairs, informed_ik, place_into, CollisionScratch, IkFailure, InformedIkOptions,
-    Obstacle, Obstacles, PlacedBoxes, SphereMode,
+    check_configuration, colliding_pairs, informed_ik, place_into, CollisionScratch, IkFailure,
+    InformedIkOptions, Obstacle, Obstacles, PlacedBoxes, SphereMode,
 };
-use armgym_kinematics::{fk, link_frames_into, random_configuration, singularity, Frames};
+use armgym_kinematics::{
+    fk, link_frames, link_frames_into, random_configuration, singularity, Frames,
+};
 use common::{load, ROBOTS};
 use nalgebra::Vector3;
 use rand::{rngs::StdRng, Rng, SeedableRng};
@@ -153,4 +155,58 @@ fn singular_solutions_are_rejected() {
     assert!(r.ik.converged);
     assert_eq!(r.failure, Some(IkFailure::Singular));
     assert_eq!(r.failure.map(|f| f.name()), Some("singular"));
+}
+
+/// A solution both self-colliding and singular is rejected for the self-collision: the thesis
+/// tests self-collision before the singularity (THESIS_CODE.md §1.3). UR3 with q5 = 0 (wrist
+/// singularity, σ_min ≈ 1e-17) folded into itself; the configuration is its own target, so the
+/// solver converges at once and the checks decide.
+#[test]
+fn self_collision_is_reported_before_singularity() {
+    let (robot, model) = load("ur3");
+    let opts = InformedIkOptions {
+        ik: armgym_kinematics::IkOptions {
+            waypoints: 1,
+            ..InformedIkOptions::default().ik
+        },
+        ..InformedIkOptions::default()
+    };
+    let mut rng = StdRng::seed_from_u64(7);
+    let mut scratch = CollisionScratch::default();
+    let q = (0..100_000)
+        .map(|_| {
+            let mut q = random_configuration(&robot, &mut rng);
+            q[4] = 0.0;
+            q
+        })
+        .find(|q| {
+            let c = check_configuration(
+                &robot,
+                &model,
+                &Obstacles::default(),
+                q,
+                &opts,
+                &mut scratch,
+            )
+            .unwrap();
+            c.singular && c.self_collision.is_some()
+        })
+        .expect("a singular, self-colliding UR3 configuration");
+    let target = *link_frames(&robot, &q).unwrap().ee();
+    let r = informed_ik(
+        &robot,
+        &model,
+        &Obstacles::default(),
+        &target,
+        &q,
+        &opts,
+        &mut scratch,
+    )
+    .unwrap();
+    assert!(r.ik.converged, "{:?}", r.ik.status);
+    assert_eq!(r.ik.q, q);
+    assert!(r.check.singular);
+    let pair = r.check.self_collision.expect("self-collision");
+    assert_eq!(r.failure, Some(IkFailure::SelfCollision { pair }));
+    assert_eq!(r.failure.map(|f| f.name()), Some("self_collision"));
 }

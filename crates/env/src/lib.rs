@@ -4,7 +4,7 @@
 //! An action `a ∈ [−1, 1]³` (clipped) moves the commanded end-effector position by
 //! `a · step_size` (0.04 m), with the orientation held at the home's. A command outside the
 //! task's Search box does not move the arm and truncates the episode. Otherwise informed IK
-//! (Levenberg–Marquardt with waypoints, then singularity, self-collision and obstacle checks;
+//! (Levenberg–Marquardt with waypoints, then self-collision, singularity and obstacle checks;
 //! `armgym_collision::informed_ik`) solves it warm-started from the current joints, and the
 //! joints move to its result — also when it failed, as the thesis's code does — which then
 //! truncates the episode with the reason. The observation is computed from forward kinematics

@@ -32,7 +32,7 @@ mod workspace;
 pub use dh::{modified_matrix, standard_matrix, to_modified, to_standard, Convention, DhRow};
 pub use error::KinematicsError;
 pub use fk::{fk, fk_dh, link_frames, link_frames_into, Frames};
-pub use ik::{ik, IkMethod, IkOptions, IkResult, IkStatus};
+pub use ik::{ik, ik_into, IkMethod, IkOptions, IkResult, IkStatus};
 pub use jacobian::{jacobian, jacobian_from_frames, Jacobian};
 pub use joint::{Joint, JointKind, JointVector, PrismaticAxis};
 pub use pose::{pose_error, pose_from_rpy, quaternion_wxyz, rpy_from_rotation, Pose};

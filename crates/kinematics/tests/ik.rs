@@ -2,7 +2,8 @@
 
 mod common;
 use armgym_kinematics::{
-    fk, ik, jacobian, singularity, IkMethod, IkOptions, IkStatus, JointKind, Pose, Robot,
+    fk, ik, ik_into, jacobian, link_frames, singularity, Frames, IkMethod, IkOptions, IkStatus,
+    JointKind, Pose, Robot,
 };
 use common::*;
 use nalgebra::{Translation3, Vector3};
@@ -299,4 +300,34 @@ fn undamped_lm_at_singularity_reports_numerical_failure_or_converges() {
     .unwrap();
     assert!(res.converged, "start equals target: zero iterations");
     assert_eq!(res.iterations, 0);
+}
+
+/// `ik_into` returns what `ik` returns and leaves the link frames of the configuration it
+/// reached (bit for bit what `link_frames` gives for `result.q`), converged or not, with and
+/// without waypoints, and on a non-finite target (the start's frames).
+#[test]
+fn ik_into_leaves_the_frames_of_the_result() {
+    let mut rng = Lcg(5);
+    for name in ROBOTS {
+        let r = robot(name);
+        for k in 0..40 {
+            let (goal, start) = near_pair(&r, &mut rng, if k % 2 == 0 { 0.1 } else { 1.5 });
+            let mut target = fk(&r, &goal).unwrap();
+            if k == 39 {
+                target.translation.vector.x = f64::NAN;
+            }
+            let opts = IkOptions {
+                waypoints: 1 + k % 5,
+                max_iterations: 20 + k,
+                ..IkOptions::default()
+            };
+            let mut frames = Frames::new();
+            let got = ik_into(&r, &target, &start, &opts, &mut frames).unwrap();
+            let want = ik(&r, &target, &start, &opts).unwrap();
+            assert_eq!(format!("{got:?}"), format!("{want:?}"), "{name}");
+            let f = link_frames(&r, &got.q).unwrap();
+            assert_eq!(frames.ee(), f.ee(), "{name}");
+            assert_eq!(frames.links(), f.links(), "{name}");
+        }
+    }
 }

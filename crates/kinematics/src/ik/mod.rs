@@ -13,8 +13,8 @@ pub mod nr;
 
 use crate::pose::angle_axis;
 use crate::{
-    jacobian_from_frames, link_frames, link_frames_into, pose_error, JointVector, KinematicsError,
-    Pose, Robot, MAX_JOINTS,
+    jacobian_from_frames, link_frames_into, pose_error, Frames, JointVector, KinematicsError, Pose,
+    Robot, MAX_JOINTS,
 };
 use nalgebra::{SVector, Translation3, UnitQuaternion, Vector6};
 use std::path::PathBuf;
@@ -174,20 +174,35 @@ fn weighted(e: &Vector6<f64>, w_sqrt: &Vector6<f64>) -> (Vector6<f64>, f64) {
     (ew, big_e)
 }
 
+/// The orientations a solve interpolates between: the start's and the target's unit
+/// quaternions, the target's on the start's hemisphere (the short way round). Computed once
+/// per solve, not once per waypoint.
+struct Slerp {
+    q0: UnitQuaternion<f64>,
+    q1: UnitQuaternion<f64>,
+}
+
+impl Slerp {
+    fn new(start: &Pose, target: &Pose) -> Slerp {
+        let q0 = UnitQuaternion::from_rotation_matrix(&start.rotation);
+        let mut q1 = UnitQuaternion::from_rotation_matrix(&target.rotation);
+        if q0.coords.dot(&q1.coords) < 0.0 {
+            // Same rotation, other hemisphere: take the short way.
+            q1 = UnitQuaternion::new_unchecked(-q1.into_inner());
+        }
+        Slerp { q0, q1 }
+    }
+}
+
 /// Waypoint `t ∈ [0, 1]` on the way from `start` to `target`: LERP of the position, SLERP of
-/// the orientation.
-fn waypoint(start: &Pose, target: &Pose, t: f64) -> Pose {
-    if t >= 1.0 {
+/// the orientation (`rot` from [`Slerp::new`] of the same poses; `None` only when `t = 1`).
+fn waypoint(start: &Pose, target: &Pose, rot: Option<&Slerp>, t: f64) -> Pose {
+    let Some(rot) = rot.filter(|_| t < 1.0) else {
         return *target;
-    }
+    };
     let p = start.translation.vector.lerp(&target.translation.vector, t);
-    let q0 = UnitQuaternion::from_rotation_matrix(&start.rotation);
-    let mut q1 = UnitQuaternion::from_rotation_matrix(&target.rotation);
-    if q0.coords.dot(&q1.coords) < 0.0 {
-        // Same rotation, other hemisphere: take the short way.
-        q1 = UnitQuaternion::new_unchecked(-q1.into_inner());
-    }
-    let q = q0.try_slerp(&q1, t, 1e-12).unwrap_or_else(|| {
+    let (q0, q1) = (&rot.q0, &rot.q1);
+    let q = q0.try_slerp(q1, t, 1e-12).unwrap_or_else(|| {
         UnitQuaternion::new_normalize(q0.into_inner().lerp(&q1.into_inner(), t))
     });
     Pose::from_parts(Translation3::from(p), q.to_rotation_matrix())
@@ -207,7 +222,27 @@ pub fn ik(
     q0: &[f64],
     opts: &IkOptions,
 ) -> Result<IkResult, KinematicsError> {
-    let start = link_frames(robot, q0)?;
+    let mut frames = Frames::new();
+    ik_into(robot, target, q0, opts, &mut frames)
+}
+
+/// [`ik()`], leaving in `frames` the link frames of the configuration reached (`result.q`),
+/// which the solver has computed anyway: callers that test the solution (collision checks,
+/// the Jacobian's singularity test) start from them instead of repeating the FK. For
+/// non-finite input `frames` holds the start's frames when the start is finite, and is
+/// otherwise unspecified.
+///
+/// # Errors
+/// As [`ik()`]; `frames` is then unspecified.
+pub fn ik_into(
+    robot: &Robot,
+    target: &Pose,
+    q0: &[f64],
+    opts: &IkOptions,
+    frames: &mut Frames,
+) -> Result<IkResult, KinematicsError> {
+    link_frames_into(robot, q0, frames)?;
+    let start = *frames.ee();
     opts.validate()?;
     let n = robot.dof();
     let mut q = JointVector::from_slice(q0).unwrap_or(JointVector::zeros(n));
@@ -234,14 +269,16 @@ pub fn ik(
         return Ok(result);
     }
     let mut status = IkStatus::Converged;
-    let mut frames = start;
+    // Multiplying by √1 changes nothing: skip the row scaling for the usual W_e = I.
+    let unit_weights = opts.weights.iter().all(|w| *w == 1.0);
+    let slerp = (opts.waypoints > 1).then(|| Slerp::new(&start, target));
     'waypoints: for k in 0..opts.waypoints {
         let t = if opts.waypoints == 1 {
             1.0
         } else {
             k as f64 / (opts.waypoints - 1) as f64
         };
-        let goal = waypoint(start.ee(), target, t);
+        let goal = waypoint(&start, target, slerp.as_ref(), t);
         let mut blocked = false;
         for iter in 0..=opts.max_iterations {
             let (ew, big_e) = weighted(&pose_error(&goal, frames.ee()), &w_sqrt);
@@ -261,15 +298,17 @@ pub fn ik(
                 };
                 break 'waypoints;
             }
-            let mut jac = jacobian_from_frames(robot, &frames);
-            for r in 0..6 {
-                jac.row_mut(r).scale_mut(w_sqrt[r]);
+            let mut jac = jacobian_from_frames(robot, frames);
+            if !unit_weights {
+                for r in 0..6 {
+                    jac.row_mut(r).scale_mut(w_sqrt[r]);
+                }
             }
             let step = match opts.method {
                 IkMethod::JacobianTranspose => jt::step(&jac, &ew),
                 IkMethod::NewtonRaphson => nr::step(&jac, &ew),
                 IkMethod::GaussNewton => gn::step(&jac, &ew, n),
-                IkMethod::LevenbergMarquardt => lm::step(&jac, &ew, big_e, opts.damping_bias),
+                IkMethod::LevenbergMarquardt => lm::step(&jac, &ew, big_e, opts.damping_bias, n),
             };
             let Some(step) = step.filter(|s| s.iter().all(|v| v.is_finite())) else {
                 status = IkStatus::NumericalFailure;
@@ -287,7 +326,7 @@ pub fn ik(
                 }
             }
             result.iterations += 1;
-            link_frames_into(robot, &q, &mut frames)?;
+            link_frames_into(robot, &q, frames)?;
         }
     }
     let e = pose_error(target, frames.ee());
