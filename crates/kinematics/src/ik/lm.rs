@@ -10,9 +10,10 @@ use nalgebra::Vector6;
 ///
 /// Solved in task space as `J̃ᵀ·(J̃J̃ᵀ + (E + w̃)·I₆)⁻¹·ẽ` — the same vector by the push-through
 /// identity, but a 6×6 system for any joint count. The symmetric product is formed on one
-/// triangle only and factorised by a fixed-size, allocation-free Cholesky on the stack (the
-/// same arithmetic as a general Cholesky, to rounding). `None` when the damped matrix is not
-/// positive definite (only possible with w̃ = 0 at a singularity) or holds NaN.
+/// triangle only and factorised by a fixed-size, allocation-free LDLᵀ (square-root-free
+/// Cholesky) on the stack — the same solution as a general Cholesky, to rounding. `None`
+/// when the damped matrix is not positive definite (only possible with w̃ = 0 at a
+/// singularity) or holds NaN.
 #[inline]
 #[allow(clippy::needless_range_loop)] // index loops read as the formulas
 pub fn step(jac: &Jacobian, e: &Vector6<f64>, big_e: f64, bias: f64, n: usize) -> Option<Step> {
@@ -32,42 +33,46 @@ pub fn step(jac: &Jacobian, e: &Vector6<f64>, big_e: f64, bias: f64, n: usize) -
     for (i, row) in a.iter_mut().enumerate() {
         row[i] += damping;
     }
-    // In place: A = L·Lᵀ, L's strict lower part in `a`, the reciprocals of its diagonal in `inv`.
+    // In place: A = L·D·Lᵀ (LDLᵀ: a Cholesky without its square roots, which sit on the
+    // factorisation's serial dependency chain), L's strict lower part in `a`, 1/D in `inv`.
     let mut inv = [0.0f64; 6];
     for j in 0..6 {
+        // Row j of the strict lower part holds L[j][k]·D[k] until it is scaled here.
         let mut d = a[j][j];
         for k in 0..j {
-            d -= a[j][k] * a[j][k];
+            let ld = a[j][k];
+            a[j][k] *= inv[k];
+            d -= a[j][k] * ld;
         }
         if d.is_nan() || d <= 0.0 {
             return None;
         }
-        let l = d.sqrt();
-        a[j][j] = l;
-        inv[j] = 1.0 / l;
+        inv[j] = 1.0 / d;
+        a[j][j] = d;
         for i in j + 1..6 {
+            // a[i][k] (k < j) is still L[i][k]·D[k]; a[j][k] is L[j][k].
             let mut s = a[i][j];
             for k in 0..j {
                 s -= a[i][k] * a[j][k];
             }
-            a[i][j] = s * inv[j];
+            a[i][j] = s;
         }
     }
-    // L·z = ẽ, then Lᵀ·y = z.
+    // L·z = ẽ, D·w = z, Lᵀ·y = w.
     let mut y = [0.0f64; 6];
     for i in 0..6 {
         let mut s = e[i];
         for k in 0..i {
             s -= a[i][k] * y[k];
         }
-        y[i] = s * inv[i];
+        y[i] = s;
     }
     for i in (0..6).rev() {
-        let mut s = y[i];
+        let mut s = y[i] * inv[i];
         for k in i + 1..6 {
             s -= a[k][i] * y[k];
         }
-        y[i] = s * inv[i];
+        y[i] = s;
     }
     // Δθ = J̃ᵀ·y.
     let mut out = Step::zeros();
