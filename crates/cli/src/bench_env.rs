@@ -432,6 +432,26 @@ fn json(
     .to_string()
 }
 
+/// µs of thread CPU time per call of a pass over `calls` calls, the pass repeated until it has
+/// run for at least 0.2 s of CPU time (the kernel's per-thread CPU clock read through
+/// schedstat advances in scheduler ticks, so a pass of a few milliseconds alone reads as
+/// zero or one tick).
+fn per_call(calls: usize, mut pass: impl FnMut()) -> f64 {
+    if calls == 0 {
+        return 0.0;
+    }
+    let t = Stopwatch::start();
+    let mut passes = 0usize;
+    loop {
+        pass();
+        passes += 1;
+        let s = t.seconds();
+        if s >= 0.2 {
+            return s * 1e6 / (calls * passes) as f64;
+        }
+    }
+}
+
 /// Replays the IK problems of a random-action run on one thread and times the parts of a step.
 fn breakdown(spec: &Arc<EnvSpec>, seed: u64, steps: usize) -> Breakdown {
     // Collect the problems (start joints, commanded pose) of the steps that solve IK.
@@ -463,69 +483,71 @@ fn breakdown(spec: &Arc<EnvSpec>, seed: u64, steps: usize) -> Breakdown {
     let robot = spec.robot();
     let opts: InformedIkOptions = *spec.ik_options();
     let mut scratch = CollisionScratch::default();
-    let per = |t: Stopwatch, n: usize| t.seconds() * 1e6 / n.max(1) as f64;
     let mut iterations = 0usize;
     let mut solved = Vec::with_capacity(problems.len());
-    let t = Stopwatch::start();
     for (q, target) in &problems {
         if let Ok(r) = ik(robot, target, q, &opts.ik) {
             iterations += r.iterations;
             solved.push(r.q);
         }
     }
-    let t_ik = per(t, problems.len());
-    let t = Stopwatch::start();
-    for (q, target) in &problems {
-        black_box(
-            informed_ik(
-                robot,
-                spec.model(),
-                spec.obstacles(),
-                target,
-                q,
-                &opts,
-                &mut scratch,
-            )
-            .ok(),
-        );
-    }
-    let t_informed = per(t, problems.len());
-    let t = Stopwatch::start();
-    for q in &solved {
-        black_box(
-            check_configuration(
-                robot,
-                spec.model(),
-                spec.obstacles(),
-                q,
-                &opts,
-                &mut scratch,
-            )
-            .ok(),
-        );
-    }
-    let t_checks = per(t, solved.len());
-    let t = Stopwatch::start();
-    for q in &solved {
-        if let Ok(j) = jacobian(robot, q) {
-            black_box(singularity(robot, &j));
+    let t_ik = per_call(problems.len(), || {
+        for (q, target) in &problems {
+            black_box(ik(robot, target, q, &opts.ik).ok());
         }
-    }
-    let t_svd = per(t, solved.len());
-    let t = Stopwatch::start();
-    for q in &solved {
-        black_box(fk(robot, q).ok());
-    }
-    let t_fk = per(t, solved.len());
-    let mut env = Env::new(spec.clone(), seed, 0);
-    let t = Stopwatch::start();
-    for a in &actions {
-        let s = env.step(*a);
-        if s.terminated || s.truncated {
-            env.reset();
+    });
+    let t_informed = per_call(problems.len(), || {
+        for (q, target) in &problems {
+            black_box(
+                informed_ik(
+                    robot,
+                    spec.model(),
+                    spec.obstacles(),
+                    target,
+                    q,
+                    &opts,
+                    &mut scratch,
+                )
+                .ok(),
+            );
         }
-    }
-    let t_step = per(t, actions.len());
+    });
+    let t_checks = per_call(solved.len(), || {
+        for q in &solved {
+            black_box(
+                check_configuration(
+                    robot,
+                    spec.model(),
+                    spec.obstacles(),
+                    q,
+                    &opts,
+                    &mut scratch,
+                )
+                .ok(),
+            );
+        }
+    });
+    let t_svd = per_call(solved.len(), || {
+        for q in &solved {
+            if let Ok(j) = jacobian(robot, black_box(q)) {
+                black_box(singularity(robot, &j));
+            }
+        }
+    });
+    let t_fk = per_call(solved.len(), || {
+        for q in &solved {
+            black_box(fk(robot, black_box(q)).ok());
+        }
+    });
+    let t_step = per_call(actions.len(), || {
+        let mut env = Env::new(spec.clone(), seed, 0);
+        for a in &actions {
+            let s = env.step(*a);
+            if s.terminated || s.truncated {
+                env.reset();
+            }
+        }
+    });
     Breakdown {
         problems: problems.len(),
         ik: t_ik,
@@ -777,7 +799,7 @@ fn render(r: &Report<'_>) -> String {
     );
     let _ = writeln!(
         s,
-        "| one LM iteration (solve / iterations: link frames, pose error, Jacobian, 6×6 Cholesky) | {:.3} |",
+        "| one LM iteration (solve / iterations: link frames, pose error, Jacobian, 6×6 LDLᵀ solve) | {:.3} |",
         b.ik / b.iterations.max(1e-9)
     );
     let _ = writeln!(
