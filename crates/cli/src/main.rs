@@ -15,6 +15,8 @@ mod eval_cmd;
 mod files;
 mod fk_cmd;
 mod ik_cmd;
+mod plot;
+mod predict_cmd;
 mod rollout_cmd;
 mod train_cmd;
 mod urdf_cmd;
@@ -57,6 +59,12 @@ enum Command {
     Train(train_cmd::TrainArgs),
     /// The thesis's prediction test on a trained run (JSON, then a Markdown row).
     Eval(eval_cmd::EvalArgs),
+    /// One episode of a trained run towards one target (default: the thesis's static target):
+    /// the end-effector path, its cubic B-spline smoothing (JSON), path.csv, bspline.csv and
+    /// predict.svg.
+    Predict(predict_cmd::PredictArgs),
+    /// Learning curves of a run (success rate, reward, episode length): RUN_DIR/curves.svg.
+    Plot(plot::PlotArgs),
     /// Benchmarks that reproduce the thesis's tables and write a Markdown report.
     Bench {
         #[command(subcommand)]
@@ -101,6 +109,8 @@ fn main() -> ExitCode {
         Command::Check(args) => check_cmd::run(args, &mut out),
         Command::Train(args) => train_cmd::run(args, &mut out),
         Command::Eval(args) => eval_cmd::run(args, &mut out),
+        Command::Predict(args) => predict_cmd::run(args, &mut out),
+        Command::Plot(args) => plot::run(args, &mut out),
     }
     .and_then(|()| out.flush().map_err(anyhow::Error::from));
     match result {

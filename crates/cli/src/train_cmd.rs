@@ -101,6 +101,14 @@ pub fn run(args: &TrainArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         run::train(&resolved, &run_dir, args.resume.is_some(), true).map_err(run_error)?;
     let mut json = serde_json::to_value(&summary)?;
     json["run_dir"] = serde_json::Value::String(run_dir.display().to_string());
+    // The learning curves beside the logs; a run without progress.csv (logging.csv = false)
+    // has none, and a drawing problem must not lose the summary of a finished run.
+    if run_dir.join("progress.csv").is_file() {
+        match crate::plot::write_curves(&run_dir) {
+            Ok(path) => json["curves"] = serde_json::Value::String(path.display().to_string()),
+            Err(e) => eprintln!("armgym train: warning: no curves.svg: {e:#}"),
+        }
+    }
     writeln!(out, "{}", serde_json::to_string_pretty(&json)?)?;
     Ok(())
 }

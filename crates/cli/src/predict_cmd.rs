@@ -1,0 +1,537 @@
+//! `armgym predict RUN_DIR [--target x,y,z|random] [--out DIR] [--seed S]`: one episode of a
+//! trained run's policy towards one target, the end-effector path, and its smoothing by a cubic
+//! B-spline as in the thesis's static-target test (THESIS_CODE.md §2.4, §7.5).
+//!
+//! * The run is loaded exactly as `armgym eval` loads it (resolved `config.toml`, newest
+//!   checkpoint = the final one of a finished run). Actions are the **deterministic** policy's,
+//!   as `armgym eval` and the trainer's evaluations use; the thesis's scripts called SB3's
+//!   `predict` with its default `deterministic=False`, which only changes SAC (it samples).
+//! * Target: `--target x,y,z` (m); `--target random`, the first target of
+//!   `armgym eval --seed S` (environment 0 of a batch seeded with S); without it, the thesis's
+//!   static target, Target-box centre + (size_x/4, −size_y/4, 0). A target outside the task's
+//!   Search box is an input error (the arm cannot move there: a commanded position outside it
+//!   truncates the episode); one inside the Search box but outside the Target box is allowed
+//!   with a warning on stderr and `"target_in_target_box": false` (the policy was trained on
+//!   Target-box targets only).
+//! * Path: the end-effector position (the achieved goal, in metres, f64) after reset and after
+//!   every step until the episode is terminated or truncated.
+//! * Smoothing: [`armgym_trajectory::BSpline::optimize_control_points`] with degree n = 3,
+//!   M = 4 control points and chord-length knots, sampled at N = 100 parameters over the
+//!   domain; Q₀ := P₀ and Q_{M−1} := P_last. The fit needs M < N_P and M > n (N_P: path points),
+//!   so a path of 4 points is fitted with M = 3, n = 2, one of 3 points with M = 2, n = 1, and a
+//!   2-point path is its own segment (degree 1, control points P₀ and P₁); the JSON's
+//!   `"fallback"` says which (null for the thesis's fit).
+//! * `mean_abs_position_error`: the mean, over the N = 100 spline samples, of each sample's
+//!   distance to the path polyline (m); `max_abs_position_error` the largest. (The thesis
+//!   defines an absolute position error only for its prediction test: the final distance to
+//!   the target, here `final_distance`.)
+//!
+//! Files in `--out` (default `RUN_DIR/predict/`): `path.csv` (`step,x,y,z`), `bspline.csv`
+//! (`i,u,x,y,z`, the 100 samples at parameter u) and `predict.svg` (x–y, x–z and y–z
+//! projections of the path, the spline, its control polygon and the target, like the thesis's
+//! Fig. B.1). JSON on stdout.
+
+use crate::error::InputError;
+use crate::plot::{self, Mark, Panel, Series};
+use armgym_env::{Env, OBS_LEN};
+use armgym_trajectory::{BSpline, KnotMethod, TrajectoryError};
+use nalgebra::Vector3;
+use std::io::Write;
+use std::path::PathBuf;
+
+/// The thesis's smoothing: degree, control points, samples (§2.4).
+pub const DEGREE: usize = 3;
+/// Control points of the thesis's fit.
+pub const CONTROL_POINTS: usize = 4;
+/// Samples of the smoothed curve.
+pub const SAMPLES: usize = 100;
+
+/// Arguments of `armgym predict`.
+#[derive(clap::Args, Debug)]
+pub struct PredictArgs {
+    /// A run directory written by `armgym train`.
+    pub run_dir: PathBuf,
+    /// Target `x,y,z` in metres, or `random` (the first target of `armgym eval --seed S`);
+    /// default: the thesis's static target, Target-box centre + (size_x/4, −size_y/4, 0).
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub target: Option<String>,
+    /// Output directory for path.csv, bspline.csv and predict.svg (default RUN_DIR/predict).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Seed of the environment's random stream (draws the target of `--target random`).
+    #[arg(long, default_value_t = 12345)]
+    pub seed: u64,
+}
+
+/// Which target the user asked for.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum TargetChoice {
+    Static,
+    Random,
+    Given([f64; 3]),
+}
+
+/// Parses `--target`: `x,y,z` (finite numbers, metres) or `random`.
+fn parse_target(s: &str) -> Result<TargetChoice, InputError> {
+    let t = s.trim();
+    if t.eq_ignore_ascii_case("random") {
+        return Ok(TargetChoice::Random);
+    }
+    let bad = || {
+        InputError(format!(
+            "--target: expected x,y,z in metres (three comma-separated numbers) or `random`, \
+             got {s:?}"
+        ))
+    };
+    let parts: Vec<&str> = t.split(',').map(str::trim).collect();
+    if parts.len() != 3 {
+        return Err(bad());
+    }
+    let mut v = [0.0; 3];
+    for (slot, p) in v.iter_mut().zip(&parts) {
+        *slot = p
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(bad)?;
+    }
+    Ok(TargetChoice::Given(v))
+}
+
+/// The thesis's static target of a task: Target-box centre + (size_x/4, −size_y/4, 0).
+pub fn static_target(task: &armgym_env::Task) -> [f64; 3] {
+    let c = task.target.center();
+    let size = task.target.max - task.target.min;
+    [c.x + size.x / 4.0, c.y - size.y / 4.0, c.z]
+}
+
+/// A path smoothed by a B-spline.
+#[derive(Clone, Debug)]
+pub struct Smoothed {
+    /// The curve.
+    pub spline: BSpline,
+    /// Its [`SAMPLES`] samples `(u, point)`.
+    pub samples: Vec<(f64, [f64; 3])>,
+    /// Why the thesis's fit (n = 3, M = 4) could not be used; `None` when it was.
+    pub fallback: Option<String>,
+    /// Mean distance of the samples to the path polyline (m).
+    pub mean_error: f64,
+    /// Largest distance of a sample to the path polyline (m).
+    pub max_error: f64,
+}
+
+/// Distance from `p` to the polyline through `path` (to the point itself for one point).
+pub fn distance_to_polyline(p: &[f64; 3], path: &[[f64; 3]]) -> f64 {
+    let p = Vector3::from(*p);
+    if path.len() == 1 {
+        return (p - Vector3::from(path[0])).norm();
+    }
+    path.windows(2)
+        .map(|w| {
+            let (a, b) = (Vector3::from(w[0]), Vector3::from(w[1]));
+            let ab = b - a;
+            let len2 = ab.norm_squared();
+            let t = if len2 > 0.0 {
+                ((p - a).dot(&ab) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (p - (a + ab * t)).norm()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Smooths a path as the thesis does (degree 3, 4 control points, chord-length knots, Q₀ := P₀,
+/// Q_{M−1} := P_last, 100 samples), falling back to the most control points and the highest
+/// degree that `M < N_P`, `M > n` allow for shorter paths (see the module docs).
+///
+/// # Errors
+/// Fewer than 2 points, or non-finite coordinates.
+pub fn smooth_path(path: &[[f64; 3]]) -> Result<Smoothed, TrajectoryError> {
+    let np = path.len();
+    if np < 2 {
+        return Err(TrajectoryError::TooFewPoints {
+            what: "path",
+            needed: 2,
+            got: np,
+        });
+    }
+    let mut fallback = None;
+    let spline = if np > CONTROL_POINTS {
+        fit(path, DEGREE, CONTROL_POINTS, &mut fallback)?
+    } else if np >= 3 {
+        let m = np - 1;
+        let n = (m - 1).min(DEGREE);
+        fallback = Some(format!(
+            "{np}-point path: degree {n} with {m} control points (the fit needs M < N_P and \
+             M > n; the thesis's is degree {DEGREE} with {CONTROL_POINTS})"
+        ));
+        fit(path, n, m, &mut fallback)?
+    } else {
+        fallback = Some(
+            "2-point path: no least-squares fit (M < N_P leaves M = 1); the curve is the \
+             segment P0-P1 (degree 1, 2 control points)"
+                .into(),
+        );
+        BSpline::new(1, vec![0.0, 0.0, 1.0, 1.0], path)?
+    };
+    let (a, b) = spline.domain();
+    let mut samples = Vec::with_capacity(SAMPLES);
+    let mut buf = [0.0; 3];
+    for u in armgym_trajectory::linspace(a, b, SAMPLES)? {
+        spline.eval_into(u, &mut buf)?;
+        samples.push((u, buf));
+    }
+    let errors: Vec<f64> = samples
+        .iter()
+        .map(|(_, s)| distance_to_polyline(s, path))
+        .collect();
+    let mean_error = errors.iter().sum::<f64>() / errors.len() as f64;
+    let max_error = errors.iter().copied().fold(0.0, f64::max);
+    Ok(Smoothed {
+        spline,
+        samples,
+        fallback,
+        mean_error,
+        max_error,
+    })
+}
+
+/// The thesis's `Optimize_Control_Points` (chord-length knots rebuilt from the fitted points);
+/// when those coincide (a path that did not move), the fit on its own uniform knots, which is
+/// the same curve for M = n + 1.
+fn fit(
+    path: &[[f64; 3]],
+    degree: usize,
+    m: usize,
+    fallback: &mut Option<String>,
+) -> Result<BSpline, TrajectoryError> {
+    match BSpline::optimize_control_points(path, degree, m, KnotMethod::ChordLength) {
+        Ok(s) => Ok(s),
+        Err(TrajectoryError::CoincidentPoints) => {
+            let note = "control points coincide (the path did not move): uniform knots";
+            *fallback = Some(match fallback.take() {
+                Some(f) => format!("{f}; {note}"),
+                None => note.into(),
+            });
+            BSpline::least_squares_fit(path, degree, m)
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// One episode's outcome.
+struct Episode {
+    path: Vec<[f64; 3]>,
+    steps: u32,
+    success: bool,
+    reward: f64,
+    final_distance: f64,
+    end_reason: Option<&'static str>,
+}
+
+fn run_episode(
+    agent: &mut dyn armgym_rl::OffPolicyAlgorithm,
+    env: &mut Env,
+    target: [f64; 3],
+) -> anyhow::Result<Episode> {
+    let mut obs = env.reset_with_target(target);
+    let mut path = vec![env.position()];
+    let mut action = [0.0f32; armgym_env::ACTION_LEN];
+    let max_steps = env.spec().config().max_steps;
+    let mut ep = Episode {
+        path: Vec::new(),
+        steps: 0,
+        success: false,
+        reward: 0.0,
+        final_distance: (Vector3::from(env.position()) - Vector3::from(target)).norm(),
+        end_reason: None,
+    };
+    // The environment truncates at max_steps (≥ 1); the bound only guards the loop.
+    while ep.steps <= max_steps {
+        agent.act(&obs, true, &mut action)?;
+        let step = env.step(action);
+        path.push(env.position());
+        ep.steps += 1;
+        ep.reward += f64::from(step.reward);
+        ep.success = step.info.is_success;
+        ep.final_distance = step.info.distance;
+        obs = step.obs;
+        if step.terminated || step.truncated {
+            ep.end_reason = step.info.end_reason(step.terminated).map(|r| r.name());
+            break;
+        }
+    }
+    ep.path = path;
+    Ok(ep)
+}
+
+fn csv_path(path: &[[f64; 3]]) -> String {
+    let mut s = String::from("step,x,y,z\n");
+    for (i, p) in path.iter().enumerate() {
+        s.push_str(&format!("{i},{},{},{}\n", p[0], p[1], p[2]));
+    }
+    s
+}
+
+fn csv_samples(samples: &[(f64, [f64; 3])]) -> String {
+    let mut s = String::from("i,u,x,y,z\n");
+    for (i, (u, p)) in samples.iter().enumerate() {
+        s.push_str(&format!("{i},{u},{},{},{}\n", p[0], p[1], p[2]));
+    }
+    s
+}
+
+/// The three projections (x–y, x–z, y–z) of path, spline, control polygon and target.
+fn render_svg(
+    title: &str,
+    path: &[[f64; 3]],
+    smooth: &Smoothed,
+    target: [f64; 3],
+) -> anyhow::Result<String> {
+    let axis = ["x", "y", "z"];
+    let control: Vec<[f64; 3]> = smooth
+        .spline
+        .control_points()
+        .map(|c| [c[0], c[1], c[2]])
+        .collect();
+    let proj = |pts: &[[f64; 3]], u: usize, v: usize| -> Vec<(f64, f64)> {
+        pts.iter().map(|p| (p[u], p[v])).collect()
+    };
+    let curve: Vec<[f64; 3]> = smooth.samples.iter().map(|(_, p)| *p).collect();
+    let panels: Vec<Panel> = [(0, 1), (0, 2), (1, 2)]
+        .into_iter()
+        .map(|(u, v)| {
+            let mut p = Panel::new(
+                format!("{}–{}", axis[u], axis[v]),
+                format!("{} [m]", axis[u]),
+                format!("{} [m]", axis[v]),
+            );
+            p.equal_aspect = true;
+            p.legend = plot::LegendPosition::UpperLeft;
+            p.series = vec![
+                Series::new(
+                    "control polygon",
+                    proj(&control, u, v),
+                    plot::GREY,
+                    Mark::Dashed,
+                ),
+                Series::new(
+                    "path (achieved goal)",
+                    proj(path, u, v),
+                    plot::BLUE,
+                    Mark::LineDots,
+                ),
+                Series::new(
+                    format!("B-spline (degree {})", smooth.spline.degree()),
+                    proj(&curve, u, v),
+                    plot::ORANGE,
+                    Mark::Line,
+                ),
+                Series::new(
+                    "target",
+                    vec![(target[u], target[v])],
+                    plot::RED,
+                    Mark::Cross,
+                ),
+            ];
+            p
+        })
+        .collect();
+    plot::render(title, &panels, 3, (480, 500))
+}
+
+fn round6(v: f64) -> String {
+    format!("{:.4}", v + 0.0)
+}
+
+/// Runs the command.
+pub fn run(args: &PredictArgs, out: &mut dyn Write) -> anyhow::Result<()> {
+    let choice = match &args.target {
+        Some(s) => parse_target(s)?,
+        None => TargetChoice::Static,
+    };
+    if !args.run_dir.is_dir() {
+        return Err(InputError(format!(
+            "RUN_DIR {}: not a directory (expected a run directory written by armgym train)",
+            args.run_dir.display()
+        ))
+        .into());
+    }
+    let (resolved, mut agent) = crate::train_cmd::load(&args.run_dir)?;
+    armgym_rl::run::set_threads(resolved.run.training.threads);
+    let spec = armgym_rl::run::env_spec(&resolved).map_err(InputError)?;
+    if agent.obs_dim() != OBS_LEN {
+        anyhow::bail!(
+            "{}: the agent expects observations of {} values, the environment gives {OBS_LEN}",
+            args.run_dir.display(),
+            agent.obs_dim()
+        );
+    }
+    let task = spec.task();
+    let mut env = Env::new(spec.clone(), args.seed, 0);
+    let (target, source) = match choice {
+        TargetChoice::Static => (static_target(task), "static"),
+        TargetChoice::Random => (env.goal(), "random"),
+        TargetChoice::Given(t) => (t, "argument"),
+    };
+    let tv = Vector3::from(target);
+    let fmt_box = |b: &armgym_collision::Aabb| {
+        format!(
+            "[{}, {}] × [{}, {}] × [{}, {}]",
+            b.min.x, b.max.x, b.min.y, b.max.y, b.min.z, b.max.z
+        )
+    };
+    if !task.search.contains(&tv) {
+        return Err(InputError(format!(
+            "--target ({}, {}, {}) is outside the Search box {} of task {}: the arm cannot \
+             move there",
+            target[0],
+            target[1],
+            target[2],
+            fmt_box(&task.search),
+            task.name
+        ))
+        .into());
+    }
+    let in_target_box = task.target.contains(&tv);
+    if !in_target_box {
+        eprintln!(
+            "armgym predict: warning: --target ({}, {}, {}) is outside the Target box {} of \
+             task {} (the policy was trained on targets drawn from it)",
+            target[0],
+            target[1],
+            target[2],
+            fmt_box(&task.target),
+            task.name
+        );
+    }
+
+    let ep = run_episode(agent.as_mut(), &mut env, target)?;
+    let smooth =
+        smooth_path(&ep.path).map_err(|e| anyhow::anyhow!("cannot smooth the path: {e}"))?;
+
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| args.run_dir.join("predict"));
+    let path_csv = dir.join("path.csv");
+    let spline_csv = dir.join("bspline.csv");
+    let svg_file = dir.join("predict.svg");
+    crate::files::write_atomic(&path_csv, csv_path(&ep.path).as_bytes())?;
+    crate::files::write_atomic(&spline_csv, csv_samples(&smooth.samples).as_bytes())?;
+    let title = format!(
+        "{} {} {}: target ({}, {}, {}) m, {} steps, {}",
+        spec.robot().name(),
+        task.name,
+        agent.name(),
+        round6(target[0]),
+        round6(target[1]),
+        round6(target[2]),
+        ep.steps,
+        if ep.success { "success" } else { "no success" }
+    );
+    let svg = render_svg(&title, &ep.path, &smooth, target)?;
+    crate::files::write_atomic(&svg_file, svg.as_bytes())?;
+
+    let control: Vec<Vec<f64>> = smooth
+        .spline
+        .control_points()
+        .map(<[f64]>::to_vec)
+        .collect();
+    let json = serde_json::json!({
+        "run_dir": args.run_dir.display().to_string(),
+        "algorithm": agent.name(),
+        "robot": spec.robot().name(),
+        "task": task.name,
+        "deterministic": true,
+        "seed": args.seed,
+        "target": target,
+        "target_source": source,
+        "target_in_target_box": in_target_box,
+        "steps": ep.steps,
+        "success": ep.success,
+        "end_reason": ep.end_reason,
+        "final_distance": ep.final_distance,
+        "reward": ep.reward,
+        "path": ep.path,
+        "degree": smooth.spline.degree(),
+        "num_control_points": smooth.spline.num_control_points(),
+        "control_points": control,
+        "knots": smooth.spline.knots(),
+        "knot_method": "chord-length",
+        "samples": SAMPLES,
+        "fallback": smooth.fallback,
+        "mean_abs_position_error": smooth.mean_error,
+        "max_abs_position_error": smooth.max_error,
+        "files": {
+            "path_csv": path_csv.display().to_string(),
+            "bspline_csv": spline_csv.display().to_string(),
+            "svg": svg_file.display().to_string(),
+        },
+    });
+    writeln!(out, "{}", serde_json::to_string_pretty(&json)?)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line(n: usize) -> Vec<[f64; 3]> {
+        // Unevenly spaced points on one line.
+        (0..n)
+            .map(|i| {
+                let t = (i as f64 / (n - 1) as f64).powf(1.7);
+                [0.3 + 0.05 * t, -0.1 + 0.02 * t, 0.1 - 0.03 * t]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn straight_paths_give_straight_curves_at_every_length() {
+        for n in 2..=8 {
+            let path = line(n);
+            let s = smooth_path(&path).unwrap();
+            assert_eq!(s.samples.len(), SAMPLES);
+            assert_eq!(s.fallback.is_none(), n > CONTROL_POINTS, "{n} points");
+            let expect = if n == 2 {
+                2
+            } else {
+                (n - 1).min(CONTROL_POINTS)
+            };
+            assert_eq!(s.spline.num_control_points(), expect);
+            assert_eq!(s.spline.degree(), (expect - 1).min(DEGREE));
+            assert!(s.max_error < 1e-9, "{n} points: {}", s.max_error);
+            assert_eq!(s.samples[0].1, path[0]);
+            assert_eq!(s.samples[SAMPLES - 1].1, path[n - 1]);
+        }
+    }
+
+    #[test]
+    fn a_path_that_does_not_move_still_smooths() {
+        let p = [0.3, -0.1, 0.1];
+        for n in 2..=6 {
+            let s = smooth_path(&vec![p; n]).unwrap();
+            assert!(s.max_error < 1e-12, "{n} points: {}", s.max_error);
+            assert!(s
+                .samples
+                .iter()
+                .all(|(_, p)| p.iter().all(|x| x.is_finite())));
+        }
+        assert!(smooth_path(&[p]).is_err());
+        assert!(smooth_path(&[p, [f64::NAN, 0.0, 0.0]]).is_err());
+    }
+
+    #[test]
+    fn targets_parse_or_name_the_argument() {
+        assert_eq!(
+            parse_target(" 0.3, -0.1 ,0.1").unwrap(),
+            TargetChoice::Given([0.3, -0.1, 0.1])
+        );
+        assert_eq!(parse_target("random").unwrap(), TargetChoice::Random);
+        for bad in ["", "1,2", "1,2,3,4", "a,b,c", "1,2,inf", "1,,2"] {
+            assert!(parse_target(bad).unwrap_err().0.starts_with("--target"));
+        }
+    }
+}

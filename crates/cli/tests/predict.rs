@@ -1,0 +1,347 @@
+//! `armgym predict` and `armgym plot` end to end, on one tiny run trained once for all tests
+//! (300 steps, a 32×32 network, fast IK): the JSON contract, the files, the thesis's fit
+//! (Q₀ := P₀, Q_{M−1} := P_last, 100 samples), exit code 2 naming the argument for bad input,
+//! and the learning-curve SVG.
+
+use armgym_trajectory::{BSpline, KnotMethod};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::OnceLock;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn armgym(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_armgym"))
+        .args(args)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run armgym: {e}"))
+}
+
+fn stdout_json(out: &Output) -> Value {
+    assert!(
+        out.status.success(),
+        "exit {:?}: {}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!("{e}: {}", String::from_utf8_lossy(&out.stdout));
+    })
+}
+
+/// A fresh directory under the system temp dir, unique per process and call.
+fn temp_dir(tag: &str) -> PathBuf {
+    static COUNTER: AtomicUsize = AtomicUsize::new(0);
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!(
+        "armgym-predict-test-{}-{n}-{tag}",
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    dir
+}
+
+/// The tiny run all tests share, with the JSON `armgym train` printed.
+fn run_dir() -> &'static (PathBuf, Value) {
+    static RUN: OnceLock<(PathBuf, Value)> = OnceLock::new();
+    RUN.get_or_init(|| {
+        let dir = temp_dir("run");
+        let experiment = root().join("experiments/ur3_e1_td3.toml");
+        let dir_s = dir.display().to_string();
+        let exp_s = experiment.display().to_string();
+        let mut args = vec![
+            "train",
+            exp_s.as_str(),
+            "--steps",
+            "300",
+            "--out",
+            dir_s.as_str(),
+        ];
+        for set in [
+            "training.eval_every=150",
+            "training.eval_episodes=2",
+            "training.log_interval=2",
+            "training.threads=1",
+            "agent.batch_size=32",
+            "agent.net_arch={ hidden = [32, 32], activation = \"relu\" }",
+            "environment.ik.preset=\"fast\"",
+            "logging.tensorboard=false",
+        ] {
+            args.push("--set");
+            args.push(set);
+        }
+        let summary = stdout_json(&armgym(&args));
+        (dir, summary)
+    })
+}
+
+fn point(v: &Value) -> [f64; 3] {
+    let a = v.as_array().expect("a point is an array");
+    assert_eq!(a.len(), 3);
+    [0, 1, 2].map(|i| a[i].as_f64().expect("a number"))
+}
+
+fn points(v: &Value) -> Vec<[f64; 3]> {
+    v.as_array().expect("an array").iter().map(point).collect()
+}
+
+/// Rows of a CSV file with a header, the last three columns as a point.
+fn csv_points(file: &Path, header: &str) -> Vec<[f64; 3]> {
+    let text = std::fs::read_to_string(file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some(header));
+    lines
+        .map(|l| {
+            let c: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            let n = c.len();
+            [c[n - 3], c[n - 2], c[n - 1]]
+        })
+        .collect()
+}
+
+fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
+}
+
+#[test]
+fn predict_static_target_json_files_and_the_thesis_fit() {
+    let (run, _) = run_dir();
+    let run_s = run.display().to_string();
+    let j = stdout_json(&armgym(&["predict", &run_s]));
+
+    // The thesis's static target for UR3 E1 (THESIS_CODE §2.4).
+    let target = point(&j["target"]);
+    assert!(
+        dist(&target, &[0.35625, -0.0625, 0.095]) < 1e-12,
+        "{target:?}"
+    );
+    assert_eq!(j["target_source"], "static");
+    assert_eq!(j["target_in_target_box"], true);
+    assert_eq!(j["deterministic"], true);
+    assert_eq!(j["algorithm"], "TD3");
+
+    let path = points(&j["path"]);
+    let steps = j["steps"].as_u64().unwrap() as usize;
+    assert!((1..=100).contains(&steps), "{steps}");
+    assert_eq!(path.len(), steps + 1, "reset point plus one per step");
+    assert!(j["success"].is_boolean());
+    let d = j["final_distance"].as_f64().unwrap();
+    assert!((d - dist(&path[steps], &target)).abs() < 1e-9);
+
+    // The fit: degree 3, 4 control points unless the path is too short, and Q0 := P0,
+    // Q_last := P_last.
+    let q = points(&j["control_points"]);
+    let degree = j["degree"].as_u64().unwrap() as usize;
+    assert_eq!(q.len(), j["num_control_points"].as_u64().unwrap() as usize);
+    if path.len() >= 5 {
+        assert!(j["fallback"].is_null());
+        assert_eq!((degree, q.len()), (3, 4));
+    } else {
+        assert!(j["fallback"].as_str().unwrap().contains("point path"));
+        assert!(q.len() < path.len() && degree < q.len());
+    }
+    assert_eq!(q[0], path[0]);
+    assert_eq!(q[q.len() - 1], path[path.len() - 1]);
+    if q.len() >= 2 && path.len() > q.len() && j["fallback"].is_null() {
+        let fit = BSpline::optimize_control_points(&path, degree, q.len(), KnotMethod::ChordLength)
+            .unwrap();
+        for (a, b) in fit.control_points().zip(&q) {
+            assert!(dist(&[a[0], a[1], a[2]], b) < 1e-12);
+        }
+    }
+
+    // Files: path.csv is the path; bspline.csv has the 100 samples from P0 to P_last.
+    let files = &j["files"];
+    assert_eq!(
+        csv_points(Path::new(files["path_csv"].as_str().unwrap()), "step,x,y,z"),
+        path
+    );
+    let samples = csv_points(
+        Path::new(files["bspline_csv"].as_str().unwrap()),
+        "i,u,x,y,z",
+    );
+    assert_eq!(samples.len(), 100);
+    assert_eq!(samples[0], path[0]);
+    assert_eq!(samples[99], path[path.len() - 1]);
+    let mape = j["mean_abs_position_error"].as_f64().unwrap();
+    let max = j["max_abs_position_error"].as_f64().unwrap();
+    assert!(mape.is_finite() && (0.0..=max + 1e-15).contains(&mape));
+    let svg_file = Path::new(files["svg"].as_str().unwrap());
+    assert!(svg_file.starts_with(run.join("predict")));
+    let svg = std::fs::read_to_string(svg_file).unwrap();
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    for s in [
+        "x [m]",
+        "y [m]",
+        "z [m]",
+        "path (achieved goal)",
+        "B-spline",
+        "control polygon",
+        "target",
+    ] {
+        assert!(svg.contains(s), "predict.svg lacks {s:?}");
+    }
+}
+
+#[test]
+fn predict_random_target_and_out_dir() {
+    let (run, _) = run_dir();
+    let out = temp_dir("predict-out");
+    let (run_s, out_s) = (run.display().to_string(), out.display().to_string());
+    let j = stdout_json(&armgym(&[
+        "predict", &run_s, "--target", "random", "--seed", "7", "--out", &out_s,
+    ]));
+    assert_eq!(j["target_source"], "random");
+    assert_eq!(j["target_in_target_box"], true);
+    for f in ["path.csv", "bspline.csv", "predict.svg"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    // Inside the Search box but outside the Target box: a warning, not an error.
+    let out = armgym(&[
+        "predict",
+        &run_s,
+        "--target",
+        "0.24,-0.15,0.25",
+        "--out",
+        &out_s,
+    ]);
+    let j = stdout_json(&out);
+    assert_eq!(point(&j["target"]), [0.24, -0.15, 0.25]);
+    assert_eq!(j["target_source"], "argument");
+    assert_eq!(j["target_in_target_box"], false);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("warning: --target"));
+}
+
+#[test]
+fn bad_input_exits_2_naming_the_argument() {
+    let (run, _) = run_dir();
+    let run_s = run.display().to_string();
+    for (args, needle) in [
+        (
+            vec!["predict", run_s.as_str(), "--target", "0.3,0.1"],
+            "--target",
+        ),
+        (
+            vec!["predict", run_s.as_str(), "--target", "a,b,c"],
+            "--target",
+        ),
+        (
+            vec!["predict", run_s.as_str(), "--target", "5,5,5"],
+            "--target",
+        ),
+        // A leading minus is a value, not an option; this one is outside the Search box.
+        (
+            vec!["predict", run_s.as_str(), "--target", "-0.3,0,0.1"],
+            "Search box",
+        ),
+        (vec!["predict", "/nonexistent/armgym-run"], "RUN_DIR"),
+        (vec!["plot", "/nonexistent/armgym-run"], "RUN_DIR"),
+    ] {
+        let out = armgym(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    // A directory that is not a run: names what is missing.
+    let empty = temp_dir("not-a-run");
+    let empty_s = empty.display().to_string();
+    for (cmd, needle) in [("predict", "config.toml"), ("plot", "progress.csv")] {
+        let out = armgym(&[cmd, &empty_s]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{cmd}: {err}");
+        assert!(err.contains(needle), "{cmd}: {err}");
+    }
+}
+
+#[test]
+fn fits_of_straight_paths_are_the_line() {
+    // Every (degree, control points) the command uses, on unevenly spaced collinear points.
+    for (n, m, np) in [(3, 4, 5), (3, 4, 7), (2, 3, 4), (1, 2, 3)] {
+        let path: Vec<[f64; 3]> = (0..np)
+            .map(|i| {
+                let t = (i as f64 / (np - 1) as f64).powf(1.5);
+                [0.3 + 0.06 * t, -0.05 - 0.02 * t, 0.1 + 0.01 * t]
+            })
+            .collect();
+        let s = BSpline::optimize_control_points(&path, n, m, KnotMethod::ChordLength).unwrap();
+        let (a, b) = (path[0], path[np - 1]);
+        let dir = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let len2: f64 = dir.iter().map(|x| x * x).sum();
+        for x in s.sample(100).unwrap() {
+            let t = (0..3).map(|k| (x[k] - a[k]) * dir[k]).sum::<f64>() / len2;
+            assert!((-1e-12..=1.0 + 1e-12).contains(&t));
+            let off = dist(&[x[0], x[1], x[2]], &[0, 1, 2].map(|k| a[k] + t * dir[k]));
+            assert!(off < 1e-9, "n={n} m={m} N_P={np}: {off}");
+        }
+    }
+}
+
+fn assert_curves(svg: &str, with_eval: bool) {
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    for s in [
+        "rollout/success_rate",
+        "rollout/ep_rew_mean",
+        "rollout/ep_len_mean",
+        "criterion 0.98",
+        "time step",
+        "<polyline",
+    ] {
+        assert!(svg.contains(s), "curves.svg lacks {s:?}");
+    }
+    assert_eq!(svg.contains("eval/success_rate"), with_eval);
+}
+
+#[test]
+fn train_writes_curves_and_plot_redraws_them() {
+    let (run, summary) = run_dir();
+    let curves = run.join("curves.svg");
+    assert_eq!(
+        summary["curves"].as_str(),
+        Some(curves.display().to_string().as_str())
+    );
+    assert_curves(&std::fs::read_to_string(&curves).unwrap(), true);
+
+    // `armgym plot` on a copy of the committed 12 000-step run's logs.
+    let copy = temp_dir("plot-12k");
+    let committed = root().join("results/ur3-td3-e1-12k");
+    for f in ["progress.csv", "eval.csv", "config.toml"] {
+        std::fs::copy(committed.join(f), copy.join(f)).unwrap();
+    }
+    let j = stdout_json(&armgym(&["plot", &copy.display().to_string()]));
+    assert_eq!(
+        j["curves"].as_str(),
+        Some(copy.join("curves.svg").display().to_string().as_str())
+    );
+    assert_curves(
+        &std::fs::read_to_string(copy.join("curves.svg")).unwrap(),
+        true,
+    );
+    // Without eval.csv: no eval series.
+    std::fs::remove_file(copy.join("eval.csv")).unwrap();
+    stdout_json(&armgym(&["plot", &copy.display().to_string()]));
+    assert_curves(
+        &std::fs::read_to_string(copy.join("curves.svg")).unwrap(),
+        false,
+    );
+}
+
+#[test]
+fn predict_on_the_committed_run_when_it_has_checkpoints() {
+    let committed = root().join("results/ur3-td3-e1-12k");
+    if !committed.join("checkpoints").is_dir() {
+        return; // Checkpoints are not committed (results/ur3-td3-e1-12k/README.md).
+    }
+    let out = temp_dir("predict-12k");
+    let j = stdout_json(&armgym(&[
+        "predict",
+        &committed.display().to_string(),
+        "--out",
+        &out.display().to_string(),
+    ]));
+    assert_eq!(j["success"], true);
+}
