@@ -100,4 +100,16 @@ impl DeterministicNets {
             load_optimizer(self.critic_optim.clone(), &dir.join("critic_optimizer.bpk"))?;
         Ok(())
     }
+
+    /// Writes the actor alone as `actor.bpk` into `dir`.
+    pub fn save_policy(&self, dir: &Path) -> Result<()> {
+        save_module(&self.actor, &dir.join("actor.bpk"))
+    }
+
+    /// Reads the actor [`DeterministicNets::save_policy`] wrote; its target copy follows it.
+    pub fn load_policy(&mut self, dir: &Path) -> Result<()> {
+        self.actor = load_module(self.actor.clone(), &dir.join("actor.bpk"))?;
+        self.actor_target = self.actor.valid();
+        Ok(())
+    }
 }

@@ -137,6 +137,51 @@ pub trait OffPolicyAlgorithm: Agent {
     /// Restores what [`OffPolicyAlgorithm::save`] wrote, into an agent built with the same
     /// configuration and sizes.
     fn load(&mut self, dir: &Path) -> Result<()>;
+
+    /// Writes only what acting needs — the actor, as `actor.bpk` — into the folder `dir` (which
+    /// must exist), atomically: the small file a finished run keeps for evaluation.
+    fn save_policy(&self, dir: &Path) -> Result<()>;
+
+    /// Restores the actor [`OffPolicyAlgorithm::save_policy`] wrote (critics, targets and
+    /// optimizers keep their fresh values: enough to act and evaluate, not to resume training).
+    fn load_policy(&mut self, dir: &Path) -> Result<()>;
+
+    /// Time the updates so far spent in each part (since this agent was built or loaded).
+    fn update_times(&self) -> UpdateTimes;
+}
+
+/// Seconds of wall time the updates so far spent in each part of an update, for the
+/// per-part breakdown of a training step (`results/bench/train.md`). Burn's Flex backend runs
+/// each operation when it is called, so the split is where the arithmetic happened. Not saved
+/// in checkpoints: a resumed run counts from zero.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct UpdateTimes {
+    /// Target values `y` (target actor and critics, no autodiff).
+    pub targets_s: f64,
+    /// Critic forward, backward and Adam step.
+    pub critic_s: f64,
+    /// Actor forward through the critic, backward and Adam step (SAC: with the policy sample
+    /// and the temperature's step).
+    pub actor_s: f64,
+    /// Polyak updates of the target networks.
+    pub polyak_s: f64,
+}
+
+/// A stopwatch handing out the time since its last lap.
+pub(crate) struct Lap(std::time::Instant);
+
+impl Lap {
+    pub fn start() -> Self {
+        Self(std::time::Instant::now())
+    }
+
+    /// Seconds since the start or the previous lap.
+    pub fn lap(&mut self) -> f64 {
+        let now = std::time::Instant::now();
+        let dt = now.duration_since(self.0).as_secs_f64();
+        self.0 = now;
+        dt
+    }
 }
 
 /// The counters and RNG position of an agent, saved beside its networks.

@@ -12,8 +12,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::actor_critic::DeterministicNets;
 use crate::algorithm::{
-    check_batch, finite_loss, require, rows_of, Agent, AgentState, BatchTensors, Losses,
-    OffPolicyAlgorithm, Schedule, TrainFreq,
+    check_batch, finite_loss, require, rows_of, Agent, AgentState, BatchTensors, Lap, Losses,
+    OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
 };
 use crate::error::Result;
 use crate::mlp::NetArch;
@@ -139,6 +139,7 @@ pub struct Ddpg {
     nets: DeterministicNets,
     rng: AgentRng,
     n_updates: u64,
+    times: UpdateTimes,
 }
 
 impl Ddpg {
@@ -169,6 +170,7 @@ impl Ddpg {
             nets,
             rng,
             n_updates: 0,
+            times: UpdateTimes::default(),
         })
     }
 
@@ -237,11 +239,13 @@ impl OffPolicyAlgorithm for Ddpg {
         let c = &self.config;
         let nets = &mut self.nets;
         let b = BatchTensors::new(batch, c.obs_clip, &nets.inner);
+        let mut clock = Lap::start();
 
         // Eq. 4.24: y = r + γ (1 − d) Q'(s', μ'(s'))  (min over the target critics if several).
         let next_actions = nets.actor_target.forward(b.next_obs.clone());
         let next_q = nets.critic_target.min_q(b.next_obs, next_actions);
         let y = (b.rewards + b.not_terminated * next_q.mul_scalar(c.gamma)).autodiff();
+        self.times.targets_s += clock.lap();
 
         // Critic loss Σ_i mean (Q_i(s, a) − y)².
         let (obs, actions) = (b.obs.autodiff(), b.actions.autodiff());
@@ -251,6 +255,7 @@ impl OffPolicyAlgorithm for Ddpg {
         nets.critic = nets
             .critic_optim
             .step(c.learning_rate, nets.critic.clone(), grads);
+        self.times.critic_s += clock.lap();
 
         // Deterministic policy gradient: actor loss −mean Q_1(s, μ(s)) (+ λ·mean μ(s)²).
         let pi = nets.actor.forward(obs.clone());
@@ -269,10 +274,12 @@ impl OffPolicyAlgorithm for Ddpg {
         nets.actor = nets
             .actor_optim
             .step(c.learning_rate, nets.actor.clone(), grads);
+        self.times.actor_s += clock.lap();
 
         // Soft target updates θ' ← τθ + (1 − τ)θ'.
         nets.critic_target = polyak_update(&nets.critic, nets.critic_target.clone(), c.tau);
         nets.actor_target = polyak_update(&nets.actor, nets.actor_target.clone(), c.tau);
+        self.times.polyak_s += clock.lap();
 
         self.n_updates = step;
         Ok(Losses {
@@ -297,5 +304,17 @@ impl OffPolicyAlgorithm for Ddpg {
         self.n_updates = state.n_updates;
         self.rng = state.rng.restore();
         Ok(())
+    }
+
+    fn save_policy(&self, dir: &Path) -> Result<()> {
+        self.nets.save_policy(dir)
+    }
+
+    fn load_policy(&mut self, dir: &Path) -> Result<()> {
+        self.nets.load_policy(dir)
+    }
+
+    fn update_times(&self) -> UpdateTimes {
+        self.times
     }
 }

@@ -90,7 +90,9 @@ pub mod tensors;
 pub mod trainer;
 pub mod vec_env;
 
-pub use algorithm::{Agent, AgentState, Losses, OffPolicyAlgorithm, Schedule, TrainFreq};
+pub use algorithm::{
+    Agent, AgentState, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
+};
 pub use ddpg::{Ddpg, DdpgConfig};
 pub use error::{Result, RlError};
 pub use her::{GoalSelection, HerConfig, HerSampler};

@@ -154,7 +154,9 @@ pub fn train(
     Ok(trainer.train()?)
 }
 
-/// Loads the newest checkpoint's agent of a run directory, with its resolved experiment.
+/// Loads the newest checkpoint's agent of a run directory, with its resolved experiment; a run
+/// without checkpoints (a committed result keeps only its final actor) loads `policy/actor.bpk`,
+/// enough to act and evaluate.
 ///
 /// # Errors
 /// A message naming what is missing or invalid.
@@ -168,15 +170,24 @@ pub fn load_run(run_dir: &Path) -> Result<(Resolved, Box<dyn OffPolicyAlgorithm>
     let spec = env_spec(&resolved).map_err(RunError::Config)?;
     let env = ReachVecEnv::new(spec, 1, 0);
     let mut agent = build_agent(&resolved, &env).map_err(|e| RunError::Config(e.to_string()))?;
-    let ckpt = latest_checkpoint(run_dir).ok_or_else(|| {
-        RunError::Config(format!(
-            "{}: no checkpoint (checkpoints/step_*)",
-            run_dir.display()
-        ))
-    })?;
-    agent
-        .load(&ckpt.join("agent"))
-        .map_err(|e| RunError::Train(e.into()))?;
+    // A run's newest checkpoint; else the final actor alone (a committed run keeps only that).
+    if let Some(ckpt) = latest_checkpoint(run_dir) {
+        agent
+            .load(&ckpt.join("agent"))
+            .map_err(|e| RunError::Train(e.into()))?;
+    } else {
+        let policy = run_dir.join(crate::trainer::POLICY_DIR);
+        if !policy.join("actor.bpk").is_file() {
+            return Err(RunError::Config(format!(
+                "{}: no checkpoint (checkpoints/step_*) and no final policy ({}/actor.bpk)",
+                run_dir.display(),
+                crate::trainer::POLICY_DIR
+            )));
+        }
+        agent
+            .load_policy(&policy)
+            .map_err(|e| RunError::Train(e.into()))?;
+    }
     Ok((resolved, agent))
 }
 

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::actor_critic::adam;
 use crate::algorithm::{
     check_batch, finite_loss, normal_matrix, require, rows_of, Agent, AgentState, BatchTensors,
-    Losses, OffPolicyAlgorithm, Schedule, TrainFreq,
+    Lap, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
 };
 use crate::critic::Critic;
 use crate::error::Result;
@@ -167,6 +167,7 @@ pub struct Sac {
     alpha: Alpha,
     rng: AgentRng,
     n_updates: u64,
+    times: UpdateTimes,
 }
 
 impl Sac {
@@ -213,6 +214,7 @@ impl Sac {
             alpha,
             rng,
             n_updates: 0,
+            times: UpdateTimes::default(),
             device,
             inner,
             config,
@@ -305,6 +307,7 @@ impl OffPolicyAlgorithm for Sac {
         let (rows, m) = (batch.len, self.act_dim);
         let b = BatchTensors::new(batch, c.obs_clip, &self.inner);
         let obs = b.obs.clone().autodiff();
+        let mut clock = Lap::start();
 
         // Eq. 4.29, reparameterised action a = tanh(μ(s) + σ(s) ⊙ ξ), ξ ~ N(0, I), and log π(a|s).
         let xi = normal_matrix(&mut self.rng, rows, m, 1.0, &self.device);
@@ -326,6 +329,7 @@ impl OffPolicyAlgorithm for Sac {
             let grads = GradientsParams::from_grads(loss.backward(), &*temperature);
             *temperature = optimizer.step(c.learning_rate, temperature.clone(), grads);
         }
+        let mut actor_s = clock.lap();
 
         // Eq. 4.28, soft target: y = r + γ (1 − d) (min_i Q'_i(s', a') − α log π(a'|s')), a' ~ π(·|s').
         let xi_next = normal_matrix(&mut self.rng, rows, m, 1.0, &self.inner);
@@ -333,6 +337,7 @@ impl OffPolicyAlgorithm for Sac {
         let next_q =
             self.critic_target.min_q(b.next_obs, next_actions) - next_log_prob.mul_scalar(alpha);
         let y = (b.rewards + b.not_terminated * next_q.mul_scalar(c.gamma)).autodiff();
+        self.times.targets_s += clock.lap();
 
         // Eq. 4.27, critic loss J_Q = ½ Σ_i mean (Q_i(s, a) − y)².
         let critic_loss = self
@@ -348,6 +353,7 @@ impl OffPolicyAlgorithm for Sac {
         self.critic = self
             .critic_optim
             .step(c.learning_rate, self.critic.clone(), grads);
+        self.times.critic_s += clock.lap();
 
         // Eq. 4.30, actor loss J_π = mean(α log π(a|s) − min_i Q_i(s, a)) with the updated critics.
         let min_q_pi = self.critic.clone().no_grad().min_q(obs, actions_pi);
@@ -357,11 +363,14 @@ impl OffPolicyAlgorithm for Sac {
         self.actor = self
             .actor_optim
             .step(c.learning_rate, self.actor.clone(), grads);
+        actor_s += clock.lap();
+        self.times.actor_s += actor_s;
 
         // Soft target update of the critics θ' ← τθ + (1 − τ)θ'.
         if step.is_multiple_of(c.target_update_interval) {
             self.critic_target = polyak_update(&self.critic, self.critic_target.clone(), c.tau);
         }
+        self.times.polyak_s += clock.lap();
 
         self.n_updates = step;
         Ok(Losses {
@@ -416,6 +425,19 @@ impl OffPolicyAlgorithm for Sac {
         self.n_updates = state.n_updates;
         self.rng = state.rng.restore();
         Ok(())
+    }
+
+    fn save_policy(&self, dir: &Path) -> Result<()> {
+        save_module(&self.actor, &dir.join("actor.bpk"))
+    }
+
+    fn load_policy(&mut self, dir: &Path) -> Result<()> {
+        self.actor = load_module(self.actor.clone(), &dir.join("actor.bpk"))?;
+        Ok(())
+    }
+
+    fn update_times(&self) -> UpdateTimes {
+        self.times
     }
 }
 

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::actor_critic::DeterministicNets;
 use crate::algorithm::{
     check_batch, finite_loss, normal_matrix, require, rows_of, Agent, AgentState, BatchTensors,
-    Losses, OffPolicyAlgorithm, Schedule, TrainFreq,
+    Lap, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
 };
 use crate::error::Result;
 use crate::mlp::NetArch;
@@ -159,6 +159,7 @@ pub struct Td3 {
     nets: DeterministicNets,
     rng: AgentRng,
     n_updates: u64,
+    times: UpdateTimes,
 }
 
 impl Td3 {
@@ -189,6 +190,7 @@ impl Td3 {
             nets,
             rng,
             n_updates: 0,
+            times: UpdateTimes::default(),
         })
     }
 
@@ -276,6 +278,7 @@ impl OffPolicyAlgorithm for Td3 {
         let c = &self.config;
         let nets = &mut self.nets;
         let b = BatchTensors::new(batch, c.obs_clip, &nets.inner);
+        let mut clock = Lap::start();
 
         // Eq. 4.25, target policy smoothing: ã = clip(μ'(s') + clip(ε, −c, c), −1, 1), ε ~ N(0, σ̃).
         let noise = normal_matrix(
@@ -290,6 +293,7 @@ impl OffPolicyAlgorithm for Td3 {
         // Eq. 4.26, clipped double Q: y = r + γ (1 − d) min_i Q'_i(s', ã).
         let next_q = nets.critic_target.min_q(b.next_obs, next_actions);
         let y = (b.rewards + b.not_terminated * next_q.mul_scalar(c.gamma)).autodiff();
+        self.times.targets_s += clock.lap();
 
         // Critic loss Σ_i mean (Q_i(s, a) − y)², one Adam step on every critic.
         let (obs, actions) = (b.obs.autodiff(), b.actions.autodiff());
@@ -299,6 +303,7 @@ impl OffPolicyAlgorithm for Td3 {
         nets.critic = nets
             .critic_optim
             .step(c.learning_rate, nets.critic.clone(), grads);
+        self.times.critic_s += clock.lap();
 
         // Delayed policy update: actor loss −mean Q_1(s, μ(s)) (+ λ·mean μ(s)²), then targets.
         let mut actor_value = None;
@@ -319,9 +324,11 @@ impl OffPolicyAlgorithm for Td3 {
             nets.actor = nets
                 .actor_optim
                 .step(c.learning_rate, nets.actor.clone(), grads);
+            self.times.actor_s += clock.lap();
             // Soft target updates θ' ← τθ + (1 − τ)θ'.
             nets.critic_target = polyak_update(&nets.critic, nets.critic_target.clone(), c.tau);
             nets.actor_target = polyak_update(&nets.actor, nets.actor_target.clone(), c.tau);
+            self.times.polyak_s += clock.lap();
         }
 
         self.n_updates = step;
@@ -347,6 +354,18 @@ impl OffPolicyAlgorithm for Td3 {
         self.n_updates = state.n_updates;
         self.rng = state.rng.restore();
         Ok(())
+    }
+
+    fn save_policy(&self, dir: &Path) -> Result<()> {
+        self.nets.save_policy(dir)
+    }
+
+    fn load_policy(&mut self, dir: &Path) -> Result<()> {
+        self.nets.load_policy(dir)
+    }
+
+    fn update_times(&self) -> UpdateTimes {
+        self.times
     }
 }
 

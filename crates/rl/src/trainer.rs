@@ -15,7 +15,7 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use crate::algorithm::{OffPolicyAlgorithm, TrainFreq};
+use crate::algorithm::{Lap, OffPolicyAlgorithm, TrainFreq, UpdateTimes};
 use crate::her::{HerConfig, HerSampler};
 use crate::reach::ReachVecEnv;
 use crate::replay::{Batch, ReplayBuffer};
@@ -202,6 +202,32 @@ pub struct TrainSummary {
     pub elapsed_s: f64,
     /// Time steps per second.
     pub steps_per_s: f64,
+    /// Where this session's wall time went (absent in summaries written before it existed).
+    #[serde(default)]
+    pub time_breakdown: Option<TimeBreakdown>,
+}
+
+/// Seconds of wall time one training session spent in each part of the loop.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TimeBreakdown {
+    /// Choosing actions (the actor's forward pass, exploration noise).
+    pub act_s: f64,
+    /// Stepping the environments.
+    pub env_s: f64,
+    /// Writing transitions into the replay buffer.
+    pub replay_add_s: f64,
+    /// Sampling minibatches (with HER relabelling).
+    pub sample_s: f64,
+    /// The updates, in all.
+    pub update_s: f64,
+    /// The updates, part by part.
+    pub update: UpdateTimes,
+    /// Evaluations on fresh targets.
+    pub eval_s: f64,
+    /// Checkpoints.
+    pub checkpoint_s: f64,
+    /// The whole session (the parts above plus logging and bookkeeping).
+    pub total_s: f64,
 }
 
 /// THESIS_CODE §2.2 from logged rows (with wall times per row).
@@ -236,6 +262,7 @@ pub fn summarize(rows: &[LogRow], times: &[f64], criterion: f64) -> TrainSummary
         n_updates: 0,
         elapsed_s: 0.0,
         steps_per_s: 0.0,
+        time_breakdown: None,
     }
 }
 
@@ -286,6 +313,10 @@ fn checkpoint_name(step: u64) -> String {
     format!("step_{step:09}")
 }
 
+/// The folder of a run directory that holds the final actor alone (`actor.bpk`), written at
+/// the end of training.
+pub const POLICY_DIR: &str = "policy";
+
 /// The newest checkpoint folder of a run, if any.
 pub fn latest_checkpoint(run_dir: &Path) -> Option<PathBuf> {
     let dir = run_dir.join("checkpoints");
@@ -314,6 +345,7 @@ pub struct Trainer<'a, E: EpisodeEnv> {
     eval_csv: Option<std::fs::File>,
     tb: Option<EventWriter>,
     last_losses: (Option<f64>, Option<f64>, Option<f64>),
+    times: TimeBreakdown,
 }
 
 const CSV_HEADER: &str = "time/total_timesteps,time/episodes,time/fps,time/time_elapsed,\
@@ -450,6 +482,7 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
             eval_csv,
             tb,
             last_losses: (None, None, None),
+            times: TimeBreakdown::default(),
         })
     }
 
@@ -619,18 +652,23 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
             indicatif::ProgressBar::hidden()
         };
 
+        let updates_before = self.agent.update_times();
         while self.state.num_timesteps < total {
             let (mut steps, mut episodes) = (0u64, 0u64);
             loop {
+                let mut clock = Lap::start();
                 if (self.state.num_timesteps as usize) < schedule.learning_starts {
                     self.agent.act_random(&mut actions);
                 } else {
                     obs.flatten_into(&mut flat);
                     self.agent.act(&flat, false, &mut actions)?;
                 }
+                self.times.act_s += clock.lap();
                 self.env.step(&actions, &mut out);
+                self.times.env_s += clock.lap();
                 self.state.num_timesteps += n as u64;
                 self.replay.add(&obs, &actions, &out)?;
+                self.times.replay_add_s += clock.lap();
                 steps += 1;
                 let elapsed = start.elapsed().as_secs_f64();
                 for i in 0..n {
@@ -670,7 +708,9 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
                 obs.clone_from(&out.obs);
                 bar.set_position(self.state.num_timesteps);
                 if self.config.eval_every > 0 && self.state.num_timesteps >= self.state.next_eval {
+                    let mut clock = Lap::start();
                     self.run_eval()?;
+                    self.times.eval_s += clock.lap();
                     self.state.next_eval += self.config.eval_every;
                 }
                 let done = match schedule.train_freq {
@@ -693,7 +733,9 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
                 && self.state.num_timesteps >= self.state.next_checkpoint
                 && self.state.num_timesteps < total
             {
+                let mut clock = Lap::start();
                 self.checkpoint(before + start.elapsed().as_secs_f64())?;
+                self.times.checkpoint_s += clock.lap();
                 while self.state.next_checkpoint <= self.state.num_timesteps {
                     self.state.next_checkpoint += self.config.checkpoint_every;
                 }
@@ -702,6 +744,10 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
         bar.finish_and_clear();
         let elapsed = before + start.elapsed().as_secs_f64();
         self.checkpoint(elapsed)?;
+        // The final actor alone, small enough to keep with a run's logs when its checkpoints go.
+        let policy = self.run_dir.join(POLICY_DIR);
+        std::fs::create_dir_all(&policy).map_err(io_err(&policy))?;
+        self.agent.save_policy(&policy)?;
         let mut summary = summarize(
             &self.state.rows,
             &self.state.row_times,
@@ -712,6 +758,15 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
         summary.elapsed_s = elapsed;
         summary.steps_per_s =
             (self.state.num_timesteps - start_steps) as f64 / start.elapsed().as_secs_f64();
+        let (now, then) = (self.agent.update_times(), updates_before);
+        self.times.update = UpdateTimes {
+            targets_s: now.targets_s - then.targets_s,
+            critic_s: now.critic_s - then.critic_s,
+            actor_s: now.actor_s - then.actor_s,
+            polyak_s: now.polyak_s - then.polyak_s,
+        };
+        self.times.total_s = start.elapsed().as_secs_f64();
+        summary.time_breakdown = Some(self.times);
         let json = serde_json::to_vec_pretty(&summary).expect("summary serialises");
         crate::record::write_atomic(&self.run_dir.join("summary.json"), &json)?;
         Ok(summary)
@@ -726,6 +781,7 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
         let (mut critic, mut actor, mut ent) = (0.0f64, 0.0f64, 0.0f64);
         let (mut nc, mut na, mut ne) = (0u64, 0u64, 0u64);
         for _ in 0..gradient_steps {
+            let mut clock = Lap::start();
             let sampled = match self.her.as_mut() {
                 Some(her) => {
                     let env = &*self.env;
@@ -739,6 +795,7 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
                 }
                 None => self.replay.sample(batch_size, &mut self.rng, batch),
             };
+            self.times.sample_s += clock.lap();
             match sampled {
                 Ok(()) => {}
                 Err(RlError::EmptyBuffer(_)) => return Ok(()),
@@ -751,6 +808,7 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
                     step: self.state.num_timesteps,
                     source,
                 })?;
+            self.times.update_s += clock.lap();
             critic += f64::from(losses.critic);
             nc += 1;
             if let Some(a) = losses.actor {

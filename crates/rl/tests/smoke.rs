@@ -1,0 +1,88 @@
+//! CI smoke training (issue 5, item 9): `experiments/smoke_ur3_e1_td3.toml` — UR3, E1, TD3 with
+//! small networks ([64, 64]), the fast IK preset, 8 000 steps on 2 threads — must learn: on 100
+//! fresh targets its deterministic policy reaches at least `MIN_SUCCESS` of them, where uniformly
+//! random actions on the same targets reach at most `MAX_RANDOM_SUCCESS`.
+//!
+//! Measured on this project's 2-core machine (`armgym train experiments/smoke_ur3_e1_td3.toml`,
+//! then `armgym eval RUN --targets 100 --seed 2024`): the trained policy reached 0.63 of the
+//! targets, random actions 0.00 (and after only 4 000 steps the policy reached 0.12, with HER
+//! 0.04: learning on E1 takes off between 4 000 and 9 000 steps, as in the full runs). The
+//! thresholds leave room for another CPU's matmul kernels (different rounding, a different
+//! trajectory): half the measured success, and a random baseline that must stay near zero.
+
+use std::path::PathBuf;
+
+use armgym_rl::noise::fill_uniform;
+use armgym_rl::reach::ReachVecEnv;
+use armgym_rl::run;
+use armgym_rl::trainer::evaluate;
+use armgym_rl::{rng_from_seed, GoalObs, StepBuffers, VecEnv};
+
+/// Seed of the evaluation targets (not the training seed).
+const EVAL_SEED: u64 = 2024;
+const TARGETS: usize = 100;
+/// Trained policy's success on the 100 targets must reach this (measured 0.63).
+const MIN_SUCCESS: f64 = 0.3;
+/// Random actions' success on the same targets must stay at or below this (measured 0.00).
+const MAX_RANDOM_SUCCESS: f64 = 0.05;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Success of uniformly random actions on the `TARGETS` targets `EVAL_SEED` draws.
+fn random_success(spec: std::sync::Arc<armgym_env::EnvSpec>) -> f64 {
+    let mut env = ReachVecEnv::new(spec, TARGETS, 0);
+    let s = env.spec();
+    let mut obs = GoalObs::for_spec(&s);
+    let mut out = StepBuffers::new(&s);
+    env.reset(Some(EVAL_SEED), &mut obs);
+    let mut rng = rng_from_seed(99);
+    let mut actions = vec![0.0; TARGETS * s.act_dim];
+    let mut done = [None; TARGETS];
+    while done.iter().any(Option::is_none) {
+        fill_uniform(&mut rng, &mut actions);
+        env.step(&actions, &mut out);
+        for (i, d) in done.iter_mut().enumerate() {
+            if d.is_none() && out.done(i) {
+                *d = Some(out.is_success[i]);
+            }
+        }
+    }
+    done.iter().filter(|d| **d == Some(true)).count() as f64 / TARGETS as f64
+}
+
+#[test]
+fn smoke_experiment_learns_to_reach() {
+    let file = root().join("experiments/smoke_ur3_e1_td3.toml");
+    let doc: toml::Table =
+        toml::from_str(&std::fs::read_to_string(&file).expect("readable")).expect("valid TOML");
+    let mut resolved = run::resolve(doc, &file).expect("resolves");
+    resolved.run.logging.tensorboard = false;
+    run::set_threads(resolved.run.training.threads);
+    let dir = std::env::temp_dir().join(format!("armgym-smoke-{}", std::process::id()));
+    let start = std::time::Instant::now();
+    let summary = run::train(&resolved, &dir, false, false).expect("trains");
+    let train_s = start.elapsed().as_secs_f64();
+
+    let (_, mut agent) = run::load_run(&dir).expect("the run loads");
+    let spec = run::env_spec(&resolved).expect("spec");
+    let mut env = ReachVecEnv::new(spec.clone(), TARGETS, 0);
+    let rows = evaluate(agent.as_mut(), &mut env, EVAL_SEED).expect("evaluates");
+    let trained = rows.iter().filter(|r| r.success).count() as f64 / TARGETS as f64;
+    let random = random_success(spec);
+    let _ = std::fs::remove_dir_all(&dir);
+    eprintln!(
+        "smoke: {} steps, {} updates in {train_s:.1} s; success on {TARGETS} targets: trained \
+         {trained:.2}, random actions {random:.2}; rolling training success {:?}",
+        summary.total_timesteps, summary.n_updates, summary.final_success_rate
+    );
+    assert!(
+        random <= MAX_RANDOM_SUCCESS,
+        "random actions succeed {random}"
+    );
+    assert!(
+        trained >= MIN_SUCCESS,
+        "trained policy succeeds {trained} (random {random})"
+    );
+}
