@@ -7,6 +7,7 @@
 mod bench_collision;
 mod bench_env;
 mod bench_kinematics;
+mod bench_train;
 mod check_cmd;
 mod collision_cmd;
 mod csv;
@@ -82,6 +83,9 @@ enum Bench {
     /// reasons (JSON per configuration), with where the time goes and the proportional
     /// controller's success on every robot.
     Env(bench_env::BenchEnvArgs),
+    /// A short training run of an experiment: steps/s, updates/s and where a training step's
+    /// time goes (acting, environment, replay, sampling, the update's parts).
+    Train(bench_train::BenchTrainArgs),
 }
 
 fn main() -> ExitCode {
@@ -104,6 +108,9 @@ fn main() -> ExitCode {
         Command::Bench {
             what: Bench::Env(args),
         } => bench_env::run(args, &mut out),
+        Command::Bench {
+            what: Bench::Train(args),
+        } => bench_train::run(args, &mut out),
         Command::Rollout(args) => rollout_cmd::run(args, &mut out),
         Command::Collision { what } => collision_cmd::run(what, &mut out),
         Command::Check(args) => check_cmd::run(args, &mut out),

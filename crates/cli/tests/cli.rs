@@ -503,3 +503,45 @@ fn quick_kinematics_bench_writes_the_report() {
         .unwrap_or_default();
     assert_eq!(left.len(), 1, "{left:?}");
 }
+
+#[test]
+fn train_bench_accounts_for_the_run_time() {
+    let dir = temp_dir("bench-train");
+    let out = dir.join("train.md");
+    let experiment = robots().join("../experiments/smoke_ur3_e1_td3.toml");
+    let o = armgym(&[
+        "bench",
+        "train",
+        path_str(&experiment),
+        "--steps",
+        "300",
+        "--threads",
+        "1",
+        "--set",
+        "agent.net_arch={ hidden = [16, 16], activation = \"relu\" }",
+        "--set",
+        "agent.learning_starts=100",
+        "--out",
+        path_str(&out),
+    ]);
+    let json: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("JSON summary");
+    // Training by episodes finishes the episode under way (SB3), so a little past 300.
+    let steps = json["steps"].as_u64().expect("steps");
+    assert!((300..400).contains(&steps), "{steps} steps");
+    let updates = json["updates"].as_u64().expect("updates");
+    assert!(updates > 0 && updates < steps, "{updates} updates");
+    let s = &json["seconds"];
+    let part = |k: &str| s[k].as_f64().unwrap_or_else(|| panic!("seconds.{k}"));
+    let u = &s["update"];
+    let update_parts: f64 = ["targets_s", "critic_s", "actor_s", "polyak_s"]
+        .iter()
+        .map(|k| u[*k].as_f64().expect("update part"))
+        .sum();
+    // The parts are laps of one clock inside the update: never more than the update's time.
+    assert!(update_parts > 0.0 && update_parts <= part("update_s") * (1.0 + 1e-9));
+    let loop_parts = part("act_s") + part("env_s") + part("replay_add_s") + part("sample_s");
+    assert!(loop_parts + part("update_s") <= part("total_s") * (1.0 + 1e-9));
+    let md = std::fs::read_to_string(&out).expect("report written");
+    assert!(md.contains("| update: critics (forward, backward, Adam) |"));
+    assert!(md.contains("updates/s"));
+}
