@@ -334,6 +334,28 @@ mod tests {
         }
     }
 
+    /// Property over 48 random cases (a seeded loop: proptest as a dev-dependency here changes
+    /// the features this crate's Burn build unifies to, a second Burn build): any buffer size and fill level, wrapped or not, any
+    /// strategy and seed — every relabelled goal comes from the transition's own environment
+    /// and episode, at a step the strategy allows, with the reward recomputed for it; stored
+    /// transitions keep theirs.
+    #[test]
+    fn relabelling_bookkeeping_holds_for_any_fill() {
+        let mut cases = rng_from_seed(48);
+        for _ in 0..48 {
+            let positions = cases.random_range(5usize..60);
+            let steps = cases.random_range(5usize..200);
+            let strategy = [
+                GoalSelection::Future,
+                GoalSelection::Final,
+                GoalSelection::Episode,
+            ][cases.random_range(0..3)];
+            let seed = cases.random_range(0u64..1000);
+            let buffer = filled_buffer(3 * positions, steps);
+            check(&buffer, &sample(&buffer, strategy, seed), strategy);
+        }
+    }
+
     #[test]
     fn relabelled_sampling_is_reproducible() {
         let buffer = filled_buffer(300, 40);

@@ -616,6 +616,48 @@ mod tests {
         }
     }
 
+    /// Property over every capacity up to 40 positions and every step count up to 120
+    /// (exhaustive, so no case is left to chance): the buffer holds the newest
+    /// `min(steps, positions)` steps of both environments, each at position `t mod positions`,
+    /// and samples only those.
+    #[test]
+    fn wraparound_keeps_the_newest_steps() {
+        for positions in 1usize..40 {
+            for steps in 0usize..120 {
+                let mut buffer = ReplayBuffer::new(spec(), 2 * positions).expect("valid");
+                for t in 0..steps {
+                    add_step(&mut buffer, t, [false; 2], [false; 2]);
+                }
+                let kept = steps.min(positions);
+                let case = format!("positions {positions}, steps {steps}");
+                assert_eq!(buffer.len(), 2 * kept, "{case}");
+                assert_eq!(buffer.position(), steps % positions, "{case}");
+                assert_eq!(buffer.is_full(), steps >= positions, "{case}");
+                for t in steps - kept..steps {
+                    for env in 0..2 {
+                        let row = (t % positions) * 2 + env;
+                        let v = (10 * t + env) as f32;
+                        assert_eq!(buffer.env_of(row), env, "{case}");
+                        assert_eq!(buffer.observation(row), &[v], "{case}");
+                        assert_eq!(buffer.next_observation(row), &[v + 1.0], "{case}");
+                    }
+                }
+                if kept > 0 {
+                    let mut batch = Batch::default();
+                    buffer
+                        .sample(64, &mut rng_from_seed(steps as u64), &mut batch)
+                        .expect("non-empty");
+                    for b in 0..batch.len {
+                        let row = batch.indices[b];
+                        assert!(row < buffer.len(), "{case}");
+                        let t = (batch.obs[b * batch.obs_dim] as usize - buffer.env_of(row)) / 10;
+                        assert!(t + kept >= steps && t < steps, "{case}: stale step {t}");
+                    }
+                }
+            }
+        }
+    }
+
     #[test]
     fn terminated_and_truncated_are_stored_apart_with_the_final_observation() {
         let mut buffer = ReplayBuffer::new(spec(), 10).expect("valid");
