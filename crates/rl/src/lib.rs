@@ -70,6 +70,7 @@ mod actor_critic;
 pub mod algorithm;
 pub mod critic;
 pub mod ddpg;
+pub mod denormals;
 pub mod error;
 pub mod gaussian;
 pub mod her;

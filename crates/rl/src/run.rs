@@ -89,13 +89,18 @@ pub fn build_agent(
     )
 }
 
-/// Sets the size of rayon's global pool (environments and Burn's CPU backend) once.
+/// Sets the size of rayon's global pool (environments and Burn's CPU backend) once, and makes
+/// its workers and the calling thread flush subnormal floats to zero
+/// ([`crate::denormals::flush_denormals`]: Adam's decaying moments would otherwise slow the
+/// updates several times over). `threads = 0` keeps rayon's default size.
 pub fn set_threads(threads: usize) {
+    crate::denormals::flush_denormals();
+    let mut pool = armgym_env::rayon::ThreadPoolBuilder::new()
+        .start_handler(|_| crate::denormals::flush_denormals());
     if threads > 0 {
-        let _ = armgym_env::rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build_global();
+        pool = pool.num_threads(threads);
     }
+    let _ = pool.build_global();
 }
 
 /// Trains a resolved experiment in `run_dir`, or resumes the run there when `resume`.

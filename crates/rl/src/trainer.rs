@@ -619,6 +619,8 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
     /// Runs until `total_timesteps` and returns the summary (also written to
     /// `summary.json`).
     pub fn train(&mut self) -> Result<TrainSummary, TrainError> {
+        // The loop's own thread runs the updates (see `denormals`).
+        crate::denormals::flush_denormals();
         let spec = self.env.spec();
         let n = spec.num_envs;
         let schedule = self.agent.schedule();
