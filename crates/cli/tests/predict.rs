@@ -330,18 +330,57 @@ fn train_writes_curves_and_plot_redraws_them() {
     );
 }
 
+/// The committed runs, with the bound on their prediction test's mean absolute position error
+/// and the thesis's figure (THESIS_CODE §2.3). Measured (`armgym eval RUN --targets 100 --seed
+/// 12345`): TD3 E1 0.00438 m — above the thesis's 0.00244, so the bound is ours with room for
+/// another CPU's rounding, as results/README.md says; DDPG E2 0.00216 m, below the thesis's
+/// 0.00588, which is the bound.
+const COMMITTED_RUNS: [(&str, f64, f64); 2] = [
+    ("results/ur3-td3-e1", 0.0050, 0.00244),
+    ("results/ur3-ddpg-e2", 0.00588, 0.00588),
+];
+
+/// The committed 100 000-step runs, as they are in the repository (final actor only, no
+/// checkpoints): the thesis's prediction test on 100 targets (`armgym eval`, seed 12345) must
+/// give success 1.0 and a mean absolute position error at or below the bound — the thesis's
+/// figure (THESIS_CODE §2.3) where ours meets it, else our measured figure with a little room,
+/// as `results/README.md` states — and `armgym predict` must reach the static target.
 #[test]
-fn predict_on_the_committed_run_when_it_has_checkpoints() {
-    let committed = root().join("results/ur3-td3-e1-12k");
-    if !committed.join("checkpoints").is_dir() {
-        return; // Checkpoints are not committed (results/ur3-td3-e1-12k/README.md).
+fn committed_runs_pass_the_prediction_test() {
+    // (run, bound on the mean absolute position error [m], the thesis's figure [m])
+    for (run, bound, thesis) in COMMITTED_RUNS {
+        let dir = root().join(run);
+        let o = armgym(&[
+            "eval",
+            &dir.display().to_string(),
+            "--targets",
+            "100",
+            "--seed",
+            "12345",
+        ]);
+        assert!(
+            o.status.success(),
+            "{run}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        // JSON, then the Markdown row.
+        let text = String::from_utf8_lossy(&o.stdout);
+        let json = text.split("\n|").next().unwrap_or_default();
+        let j: Value = serde_json::from_str(json).unwrap_or_else(|e| panic!("{run}: {e}: {text}"));
+        assert_eq!(j["targets"], 100, "{run}");
+        assert_eq!(j["success_rate"], 1.0, "{run}: {j}");
+        let ape = j["mean_abs_position_error"].as_f64().expect("APE");
+        assert!(
+            ape <= bound,
+            "{run}: mean absolute position error {ape} above {bound} (thesis {thesis})"
+        );
+        let out = temp_dir("predict-committed");
+        let p = stdout_json(&armgym(&[
+            "predict",
+            &dir.display().to_string(),
+            "--out",
+            &out.display().to_string(),
+        ]));
+        assert_eq!(p["success"], true, "{run}: {p}");
     }
-    let out = temp_dir("predict-12k");
-    let j = stdout_json(&armgym(&[
-        "predict",
-        &committed.display().to_string(),
-        "--out",
-        &out.display().to_string(),
-    ]));
-    assert_eq!(j["success"], true);
 }
