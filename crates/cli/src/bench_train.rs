@@ -12,8 +12,8 @@ use armgym_rl::run;
 use armgym_rl::schema::apply_override;
 use armgym_rl::trainer::{TimeBreakdown, TrainSummary};
 
-use crate::error::InputError;
 use crate::files::write_atomic;
+use crate::train_cmd::{input, read_experiment, run_error};
 
 /// Arguments of `armgym bench train`.
 #[derive(clap::Args, Debug)]
@@ -34,25 +34,9 @@ pub struct BenchTrainArgs {
     pub out: PathBuf,
 }
 
-fn input(e: impl std::fmt::Display) -> anyhow::Error {
-    InputError(e.to_string()).into()
-}
-
 /// Runs the benchmark and writes the report.
 pub fn run(args: &BenchTrainArgs, out: &mut dyn Write) -> anyhow::Result<()> {
-    let (text, file) = match &args.experiment {
-        Some(f) => (
-            std::fs::read_to_string(f)
-                .map_err(|e| input(format!("{}: cannot read: {e}", f.display())))?,
-            f.clone(),
-        ),
-        None => (
-            crate::train_cmd::DEFAULT_EXPERIMENT.to_string(),
-            PathBuf::from("experiments/ur3_e1_td3.toml"),
-        ),
-    };
-    let mut doc: toml::Table =
-        toml::from_str(&text).map_err(|e| input(format!("{}: {e}", file.display())))?;
+    let (mut doc, file) = read_experiment(args.experiment.as_deref())?;
     let mut sets = vec![
         format!("training.total_timesteps={}", args.steps),
         "training.eval_every=0".to_string(),
@@ -70,10 +54,7 @@ pub fn run(args: &BenchTrainArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let threads = resolved.run.training.threads;
     run::set_threads(threads);
     let dir = std::env::temp_dir().join(format!("armgym-bench-train-{}", std::process::id()));
-    let summary = run::train(&resolved, &dir, false, false).map_err(|e| match e {
-        run::RunError::Config(m) => input(m),
-        run::RunError::Train(t) => anyhow::Error::from(t),
-    });
+    let summary = run::train(&resolved, &dir, false, false).map_err(run_error);
     let _ = std::fs::remove_dir_all(&dir);
     let summary = summary?;
     let times = summary

@@ -31,11 +31,31 @@ pub struct TrainArgs {
     pub out: Option<PathBuf>,
 }
 
-fn input(e: impl std::fmt::Display) -> anyhow::Error {
+/// Bad input (exit code 2) with this message.
+pub(crate) fn input(e: impl std::fmt::Display) -> anyhow::Error {
     InputError(e.to_string()).into()
 }
 
-fn run_error(e: RunError) -> anyhow::Error {
+/// An experiment file's table and path; without a file, the embedded default experiment
+/// (with the path it has in the repository).
+pub(crate) fn read_experiment(file: Option<&Path>) -> anyhow::Result<(toml::Table, PathBuf)> {
+    let (text, file) = match file {
+        Some(f) => (
+            std::fs::read_to_string(f)
+                .map_err(|e| input(format!("{}: cannot read: {e}", f.display())))?,
+            f.to_path_buf(),
+        ),
+        None => (
+            DEFAULT_EXPERIMENT.to_string(),
+            PathBuf::from("experiments/ur3_e1_td3.toml"),
+        ),
+    };
+    let doc = toml::from_str(&text).map_err(|e| input(format!("{}: {e}", file.display())))?;
+    Ok((doc, file))
+}
+
+/// A run's failure: configuration problems are bad input (exit code 2).
+pub(crate) fn run_error(e: RunError) -> anyhow::Error {
     match e {
         RunError::Config(m) => input(m),
         RunError::Train(t) => anyhow::Error::from(t),
@@ -55,19 +75,7 @@ pub fn run(args: &TrainArgs, out: &mut dyn Write) -> anyhow::Result<()> {
                 (doc, file, String::new(), Some(dir.clone()))
             }
             None => {
-                let (text, file) = match &args.experiment {
-                    Some(f) => (
-                        std::fs::read_to_string(f)
-                            .map_err(|e| input(format!("{}: cannot read: {e}", f.display())))?,
-                        f.clone(),
-                    ),
-                    None => (
-                        DEFAULT_EXPERIMENT.to_string(),
-                        PathBuf::from("experiments/ur3_e1_td3.toml"),
-                    ),
-                };
-                let doc =
-                    toml::from_str(&text).map_err(|e| input(format!("{}: {e}", file.display())))?;
+                let (doc, file) = read_experiment(args.experiment.as_deref())?;
                 let name = file
                     .file_stem()
                     .map(|s| s.to_string_lossy().into_owned())
