@@ -4,7 +4,7 @@
 //! backend.
 //!
 //! ```sh
-//! cargo run --release -p armgym-rl --example update_time [-- UPDATES]
+//! cargo run --release -p armgym-rl --example update_time [-- UPDATES [THREADS]]
 //! ```
 
 use std::time::Instant;
@@ -54,6 +54,7 @@ fn time(agent: &mut dyn OffPolicyAlgorithm, updates: usize) {
     for _ in 0..10 {
         agent.update(&batch).expect("finite");
     }
+    let parts_start = agent.update_times();
     let (start, cpu_start, proc_start) = (Instant::now(), cpu_ns(), process_cpu_wait_ns());
     for _ in 0..updates {
         agent.update(&batch).expect("finite");
@@ -71,11 +72,18 @@ fn time(agent: &mut dyn OffPolicyAlgorithm, updates: usize) {
         ),
         _ => String::new(),
     };
+    let parts = agent.update_times();
+    let ms = |end: f64, start: f64| (end - start) / updates as f64 * 1e3;
     println!(
-        "{:<5} batch {} : {:7.3} ms wall, main thread {cpu}{process} per update (mean of {updates})",
+        "{:<5} batch {} : {:7.3} ms wall, main thread {cpu}{process} per update (mean of {updates})\n      \
+         wall per part: targets {:.3}, critics {:.3}, actor {:.3}, Polyak {:.3} ms",
         agent.name(),
         batch.len,
-        wall * 1e3
+        wall * 1e3,
+        ms(parts.targets_s, parts_start.targets_s),
+        ms(parts.critic_s, parts_start.critic_s),
+        ms(parts.actor_s, parts_start.actor_s),
+        ms(parts.polyak_s, parts_start.polyak_s),
     );
 }
 
@@ -84,11 +92,29 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(200);
-    let device = default_device();
-    let mut td3 = Td3::new(Td3Config::thesis(), OBS, ACT, 0, &device).expect("valid");
-    time(&mut td3, updates);
-    let mut ddpg = Ddpg::new(DdpgConfig::thesis(), OBS, ACT, 0, &device).expect("valid");
-    time(&mut ddpg, updates);
-    let mut sac = Sac::new(SacConfig::thesis(), OBS, ACT, 0, &device).expect("valid");
-    time(&mut sac, updates);
+    // Rayon's pool (the critics' heads and Burn's matmuls) as training sets it; 0: all cores.
+    let threads = std::env::args()
+        .nth(2)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0);
+    armgym_rl::run::set_threads(threads);
+    println!(
+        "rayon threads: {}",
+        armgym_env::rayon::current_num_threads()
+    );
+    let inside = std::env::args().nth(3).is_some_and(|s| s == "inside");
+    let run = || {
+        let device = default_device();
+        let mut td3 = Td3::new(Td3Config::thesis(), OBS, ACT, 0, &device).expect("valid");
+        time(&mut td3, updates);
+        let mut ddpg = Ddpg::new(DdpgConfig::thesis(), OBS, ACT, 0, &device).expect("valid");
+        time(&mut ddpg, updates);
+        let mut sac = Sac::new(SacConfig::thesis(), OBS, ACT, 0, &device).expect("valid");
+        time(&mut sac, updates);
+    };
+    if inside {
+        armgym_env::rayon::scope(|_| run());
+    } else {
+        run();
+    }
 }

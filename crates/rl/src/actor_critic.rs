@@ -20,6 +20,27 @@ pub(crate) fn adam(epsilon: f64) -> ModuleOptimizer {
     AdamConfig::new().with_epsilon(epsilon as f32).init()
 }
 
+/// The file of critic head `i`'s optimizer in a checkpoint directory.
+fn critic_optimizer_file(dir: &Path, i: usize) -> std::path::PathBuf {
+    dir.join(format!("critic_{i}_optimizer.bpk"))
+}
+
+/// Writes one `critic_<i>_optimizer.bpk` per critic head into `dir`.
+pub(crate) fn save_critic_optimizers(optimizers: &[ModuleOptimizer], dir: &Path) -> Result<()> {
+    for (i, optimizer) in optimizers.iter().enumerate() {
+        save_optimizer(optimizer, &critic_optimizer_file(dir, i))?;
+    }
+    Ok(())
+}
+
+/// Reads the files [`save_critic_optimizers`] wrote, one per head of `optimizers`.
+pub(crate) fn load_critic_optimizers(optimizers: &mut [ModuleOptimizer], dir: &Path) -> Result<()> {
+    for (i, optimizer) in optimizers.iter_mut().enumerate() {
+        *optimizer = load_optimizer(optimizer.clone(), &critic_optimizer_file(dir, i))?;
+    }
+    Ok(())
+}
+
 /// Actor, critics, their targets and optimizers.
 pub(crate) struct DeterministicNets {
     /// Autodiff device the trained modules live on.
@@ -31,7 +52,8 @@ pub(crate) struct DeterministicNets {
     pub critic: Critic,
     pub critic_target: Critic,
     pub actor_optim: ModuleOptimizer,
-    pub critic_optim: ModuleOptimizer,
+    /// One optimizer per critic head ([`Critic::fit`]).
+    pub critic_optims: Vec<ModuleOptimizer>,
 }
 
 impl DeterministicNets {
@@ -55,7 +77,7 @@ impl DeterministicNets {
             actor,
             critic,
             actor_optim: adam(adam_epsilon),
-            critic_optim: adam(adam_epsilon),
+            critic_optims: (0..n_critics).map(|_| adam(adam_epsilon)).collect(),
             device,
             inner,
         }
@@ -84,7 +106,7 @@ impl DeterministicNets {
         save_module(&self.critic, &dir.join("critic.bpk"))?;
         save_module(&self.critic_target, &dir.join("critic_target.bpk"))?;
         save_optimizer(&self.actor_optim, &dir.join("actor_optimizer.bpk"))?;
-        save_optimizer(&self.critic_optim, &dir.join("critic_optimizer.bpk"))
+        save_critic_optimizers(&self.critic_optims, dir)
     }
 
     /// Reads the files [`DeterministicNets::save`] wrote.
@@ -96,9 +118,7 @@ impl DeterministicNets {
             load_module(self.critic_target.clone(), &dir.join("critic_target.bpk"))?;
         self.actor_optim =
             load_optimizer(self.actor_optim.clone(), &dir.join("actor_optimizer.bpk"))?;
-        self.critic_optim =
-            load_optimizer(self.critic_optim.clone(), &dir.join("critic_optimizer.bpk"))?;
-        Ok(())
+        load_critic_optimizers(&mut self.critic_optims, dir)
     }
 
     /// Writes the actor alone as `actor.bpk` into `dir`.

@@ -1,9 +1,12 @@
-//! The action-value networks: `n` independent `Q_i(s, a)` heads held in one module and trained
-//! by one optimizer (Adam is per parameter, so this is the same as one optimizer per head).
+//! The action-value networks: `n` independent `Q_i(s, a)` heads held in one module, each head
+//! with its own Adam optimizer so that the heads can be trained at the same time on two cores.
 
+use armgym_env::rayon::prelude::*;
 use burn::module::Module;
+use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Tensor};
 
+use crate::error::Result;
 use crate::mlp::{Mlp, NetArch};
 use crate::rng::AgentRng;
 
@@ -55,11 +58,212 @@ impl Critic {
         self.q_nets[0].forward(Tensor::cat(vec![obs, actions], 1))
     }
 
-    /// `min_i Q_i(s, a)` (`B × 1`): the clipped double-Q estimate.
+    /// `min_i Q_i(s, a)` (`B × 1`): the clipped double-Q estimate. The heads are evaluated in
+    /// parallel on rayon's pool (in turn when it has one thread); the result does not depend on
+    /// the thread count.
     pub fn min_q(&self, obs: Tensor<2>, actions: Tensor<2>) -> Tensor<2> {
-        self.forward(obs, actions)
+        let input = Tensor::cat(vec![obs, actions], 1);
+        self.q_nets
+            .par_iter()
+            .map(|q| q.forward(input.clone()))
+            .collect::<Vec<_>>()
             .into_iter()
             .reduce(|a, b| a.min_pair(b))
             .expect("at least one critic")
+    }
+
+    /// Fits every head to the target `y` with one step of its own optimizer on the loss
+    /// `scale · mean((Q_i(s, a) − y)²)`, and returns the sum of the heads' losses; `(obs, actions)` is the batch's `(s, a)`.
+    ///
+    /// This is the step on `Σ_i scale · mean((Q_i − y)²)` that SB3 takes with one optimizer:
+    /// head `i`'s parameters enter only its own term, so their gradient is that term's, and Adam
+    /// works per parameter. The heads build separate autodiff graphs and run in parallel on
+    /// rayon's pool (in turn when it has one thread), with the same numbers either way.
+    ///
+    /// `check` reads each head's loss before its step and refuses a non-finite one (its error
+    /// is returned and that head is left as it was). `y` must carry no gradient.
+    ///
+    /// # Panics
+    /// If `optimizers` does not hold one optimizer per head.
+    pub fn fit(
+        &mut self,
+        optimizers: &mut [ModuleOptimizer],
+        (obs, actions): (Tensor<2>, Tensor<2>),
+        y: Tensor<2>,
+        scale: f64,
+        learning_rate: f64,
+        check: impl Fn(&Tensor<1>) -> Result<f32> + Sync,
+    ) -> Result<f32> {
+        assert_eq!(
+            optimizers.len(),
+            self.q_nets.len(),
+            "one optimizer per critic"
+        );
+        let input = Tensor::cat(vec![obs, actions], 1);
+        let losses = self
+            .q_nets
+            .par_iter_mut()
+            .zip(optimizers.par_iter_mut())
+            .map(|(q, optimizer)| -> Result<f32> {
+                let loss = (q.forward(input.clone()) - y.clone())
+                    .square()
+                    .mean()
+                    .mul_scalar(scale);
+                let value = check(&loss)?;
+                let grads = GradientsParams::from_grads(loss.backward(), &*q);
+                *q = optimizer.step(learning_rate, q.clone(), grads);
+                Ok(value)
+            })
+            .collect::<Vec<_>>();
+        losses.into_iter().sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use burn::tensor::Distribution;
+
+    use super::*;
+    use crate::actor_critic::adam;
+    use crate::error::RlError;
+    use crate::rng::rng_from_seed;
+
+    fn weights(critic: &Critic) -> Vec<f32> {
+        let mut all = Vec::new();
+        for q in &critic.q_nets {
+            for layer in &q.layers {
+                all.extend(
+                    layer
+                        .weight
+                        .val()
+                        .into_data()
+                        .try_into_vec::<f32>()
+                        .unwrap(),
+                );
+                let bias = layer.bias.as_ref().expect("bias").val();
+                all.extend(bias.into_data().try_into_vec::<f32>().unwrap());
+            }
+        }
+        all
+    }
+
+    /// Three steps of `fit` (heads in parallel on a two-thread pool, one Adam each) give the
+    /// parameters that three steps of one Adam on the summed, scaled loss give: the SB3 way.
+    #[test]
+    fn fit_equals_one_optimizer_on_the_summed_loss() {
+        let device = Device::flex().autodiff();
+        let inner = device.clone().without_autodiff();
+        let critic = Critic::new(
+            3,
+            2,
+            2,
+            &NetArch::relu(&[16, 8]),
+            &device,
+            &mut rng_from_seed(4),
+        );
+        let obs = Tensor::<2>::random([32, 3], Distribution::Uniform(-1.0, 1.0), &inner);
+        let actions = Tensor::<2>::random([32, 2], Distribution::Uniform(-1.0, 1.0), &inner);
+        let y = Tensor::<2>::random([32, 1], Distribution::Uniform(-2.0, 0.0), &inner);
+        let scale = 0.5;
+
+        let mut joint = critic.clone();
+        let mut optimizer = adam(1e-8);
+        let mut joint_losses = Vec::new();
+        for _ in 0..3 {
+            let loss = joint
+                .forward(obs.clone().autodiff(), actions.clone().autodiff())
+                .into_iter()
+                .map(|q| (q - y.clone().autodiff()).square().mean())
+                .reduce(|a, b| a + b)
+                .unwrap()
+                .mul_scalar(scale);
+            joint_losses.push(loss.clone().into_scalar::<f32>());
+            let grads = GradientsParams::from_grads(loss.backward(), &joint);
+            joint = optimizer.step(1e-2, joint, grads);
+        }
+
+        let pool = armgym_env::rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        let mut split = critic;
+        let mut optimizers = vec![adam(1e-8), adam(1e-8)];
+        let split_losses: Vec<f32> = pool.install(|| {
+            (0..3)
+                .map(|_| {
+                    split
+                        .fit(
+                            &mut optimizers,
+                            (obs.clone().autodiff(), actions.clone().autodiff()),
+                            y.clone().autodiff(),
+                            scale,
+                            1e-2,
+                            |loss| Ok(loss.clone().into_scalar::<f32>()),
+                        )
+                        .unwrap()
+                })
+                .collect()
+        });
+
+        for (a, b) in joint_losses.iter().zip(&split_losses) {
+            assert!(
+                (a - b).abs() <= 1e-6 * a.abs().max(1.0),
+                "losses {a} vs {b}"
+            );
+        }
+        let (a, b) = (weights(&joint), weights(&split));
+        assert_eq!(a.len(), b.len());
+        let moved = weights(&joint)
+            .iter()
+            .zip(weights(&Critic::new(
+                3,
+                2,
+                2,
+                &NetArch::relu(&[16, 8]),
+                &device,
+                &mut rng_from_seed(4),
+            )))
+            .filter(|(x, y)| x != &y)
+            .count();
+        assert!(
+            moved > a.len() / 2,
+            "the steps moved only {moved} of {} parameters",
+            a.len()
+        );
+        for (i, (x, z)) in a.iter().zip(&b).enumerate() {
+            assert!(
+                (x - z).abs() <= 1e-6,
+                "parameter {i}: one optimizer {x}, per head {z}"
+            );
+        }
+    }
+
+    /// A non-finite loss is refused by `check` before the head's step, and its error returned.
+    #[test]
+    fn fit_returns_the_check_error_and_leaves_a_refused_head_unchanged() {
+        let device = Device::flex().autodiff();
+        let inner = device.clone().without_autodiff();
+        let mut critic = Critic::new(
+            2,
+            1,
+            1,
+            &NetArch::relu(&[4]),
+            &device,
+            &mut rng_from_seed(1),
+        );
+        let before = weights(&critic);
+        let obs = Tensor::<2>::zeros([4, 2], &inner).autodiff();
+        let actions = Tensor::<2>::zeros([4, 1], &inner).autodiff();
+        let y = Tensor::<2>::full([4, 1], f32::NAN, &inner).autodiff();
+        let err = critic
+            .fit(&mut [adam(1e-8)], (obs, actions), y, 1.0, 1e-2, |loss| {
+                crate::algorithm::finite_loss(loss, "TD3", "critic", 7)
+            })
+            .unwrap_err();
+        assert!(
+            matches!(err, RlError::NonFiniteLoss { step: 7, .. }),
+            "{err}"
+        );
+        assert_eq!(weights(&critic), before);
     }
 }

@@ -21,7 +21,6 @@ use crate::noise::{explore, fill_uniform};
 use crate::polyak::polyak_update;
 use crate::replay::Batch;
 use crate::rng::{rng_from_seed, AgentRng};
-use crate::td3::sum_mse;
 
 /// DDPG hyperparameters. [`Default`] gives SB3 2.2.1's defaults; [`DdpgConfig::thesis`] the
 /// published runs' settings (THESIS_CODE §2.1).
@@ -249,12 +248,14 @@ impl OffPolicyAlgorithm for Ddpg {
 
         // Critic loss Σ_i mean (Q_i(s, a) − y)².
         let (obs, actions) = (b.obs.autodiff(), b.actions.autodiff());
-        let critic_loss = sum_mse(nets.critic.forward(obs.clone(), actions), &y);
-        let critic_value = finite_loss(&critic_loss, "DDPG", "critic", step)?;
-        let grads = GradientsParams::from_grads(critic_loss.backward(), &nets.critic);
-        nets.critic = nets
-            .critic_optim
-            .step(c.learning_rate, nets.critic.clone(), grads);
+        let critic_value = nets.critic.fit(
+            &mut nets.critic_optims,
+            (obs.clone(), actions),
+            y,
+            1.0,
+            c.learning_rate,
+            |loss| finite_loss(loss, "DDPG", "critic", step),
+        )?;
         self.times.critic_s += clock.lap();
 
         // Deterministic policy gradient: actor loss −mean Q_1(s, μ(s)) (+ λ·mean μ(s)²).

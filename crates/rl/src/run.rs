@@ -106,9 +106,24 @@ pub fn set_threads(threads: usize) {
 /// Trains a resolved experiment in `run_dir`, or resumes the run there when `resume`.
 /// A fresh run writes `config.toml` first.
 ///
+/// The whole loop runs on a thread of rayon's global pool ([`set_threads`] sizes it), not on
+/// the caller's: each parallel section (the critic heads, the environments) is then split
+/// among the pool's own threads instead of handed to them and waited for, which made a
+/// one-thread TD3 update about 40 % slower (results/bench/train.md).
+///
 /// # Errors
 /// [`TrainError`] (a non-finite loss names the time step), or a configuration message.
 pub fn train(
+    resolved: &Resolved,
+    run_dir: &Path,
+    resume: bool,
+    progress: bool,
+) -> Result<TrainSummary, RunError> {
+    armgym_env::rayon::scope(|_| train_on_this_thread(resolved, run_dir, resume, progress))
+}
+
+/// [`train`] on the calling thread.
+fn train_on_this_thread(
     resolved: &Resolved,
     run_dir: &Path,
     resume: bool,

@@ -9,7 +9,7 @@ use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::tensor::Device;
 use serde::{Deserialize, Serialize};
 
-use crate::actor_critic::adam;
+use crate::actor_critic::{adam, load_critic_optimizers, save_critic_optimizers};
 use crate::algorithm::{
     check_batch, finite_loss, normal_matrix, require, rows_of, Agent, AgentState, BatchTensors,
     Lap, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
@@ -163,7 +163,7 @@ pub struct Sac {
     critic: Critic,
     critic_target: Critic,
     actor_optim: ModuleOptimizer,
-    critic_optim: ModuleOptimizer,
+    critic_optims: Vec<ModuleOptimizer>,
     alpha: Alpha,
     rng: AgentRng,
     n_updates: u64,
@@ -210,7 +210,9 @@ impl Sac {
             actor,
             critic,
             actor_optim: adam(config.adam_epsilon),
-            critic_optim: adam(config.adam_epsilon),
+            critic_optims: (0..config.n_critics)
+                .map(|_| adam(config.adam_epsilon))
+                .collect(),
             alpha,
             rng,
             n_updates: 0,
@@ -340,19 +342,15 @@ impl OffPolicyAlgorithm for Sac {
         self.times.targets_s += clock.lap();
 
         // Eq. 4.27, critic loss J_Q = ½ Σ_i mean (Q_i(s, a) − y)².
-        let critic_loss = self
-            .critic
-            .forward(obs.clone(), b.actions.autodiff())
-            .into_iter()
-            .map(|q| (q - y.clone()).square().mean())
-            .reduce(|x, z| x + z)
-            .expect("at least one critic")
-            .mul_scalar(0.5);
-        let critic_value = finite_loss(&critic_loss, "SAC", "critic", step)?;
-        let grads = GradientsParams::from_grads(critic_loss.backward(), &self.critic);
-        self.critic = self
-            .critic_optim
-            .step(c.learning_rate, self.critic.clone(), grads);
+        // (The heads step in parallel, each on its own term: Critic::fit.)
+        let critic_value = self.critic.fit(
+            &mut self.critic_optims,
+            (obs.clone(), b.actions.autodiff()),
+            y,
+            0.5,
+            c.learning_rate,
+            |loss| finite_loss(loss, "SAC", "critic", step),
+        )?;
         self.times.critic_s += clock.lap();
 
         // Eq. 4.30, actor loss J_π = mean(α log π(a|s) − min_i Q_i(s, a)) with the updated critics.
@@ -390,7 +388,7 @@ impl OffPolicyAlgorithm for Sac {
         save_module(&self.critic, &dir.join("critic.bpk"))?;
         save_module(&self.critic_target, &dir.join("critic_target.bpk"))?;
         save_optimizer(&self.actor_optim, &dir.join("actor_optimizer.bpk"))?;
-        save_optimizer(&self.critic_optim, &dir.join("critic_optimizer.bpk"))?;
+        save_critic_optimizers(&self.critic_optims, dir)?;
         if let Alpha::Learned {
             temperature,
             optimizer,
@@ -410,8 +408,7 @@ impl OffPolicyAlgorithm for Sac {
             load_module(self.critic_target.clone(), &dir.join("critic_target.bpk"))?;
         self.actor_optim =
             load_optimizer(self.actor_optim.clone(), &dir.join("actor_optimizer.bpk"))?;
-        self.critic_optim =
-            load_optimizer(self.critic_optim.clone(), &dir.join("critic_optimizer.bpk"))?;
+        load_critic_optimizers(&mut self.critic_optims, dir)?;
         if let Alpha::Learned {
             temperature,
             optimizer,

@@ -15,7 +15,7 @@
 //! eval_every = 10000         # time steps between evaluations (0: none)
 //! eval_episodes = 100
 //! checkpoint_every = 10000   # time steps between checkpoints (0: only at the end)
-//! threads = 2                # rayon threads for environments and Burn's CPU backend (0: all)
+//! threads = 1                # rayon threads: environments and critic heads (0: all cores)
 //! log_interval = 10          # episodes between logged rows (SB3 log_interval)
 //! criterion = 0.98           # success-rate criterion of the summary (default 0.98 E1, 0.80 E2)
 //! save_replay = false        # include the replay buffer in checkpoints
@@ -88,7 +88,9 @@ pub struct TrainingConfig {
     pub eval_episodes: usize,
     /// Steps between checkpoints (0: only at the end). 10 000.
     pub checkpoint_every: u64,
-    /// Threads (0: rayon's default, all cores). 2.
+    /// Threads of rayon's pool, which steps the environments and trains the critic heads side by
+    /// side (0: rayon's default, all cores). 1: on the 2-vCPU machine two threads made a TD3
+    /// update slower, not faster (results/bench/train.md).
     pub threads: usize,
     /// Finished episodes between logged rows (SB3 `log_interval`, the published runs: 10).
     pub log_interval: u64,
@@ -107,7 +109,7 @@ impl Default for TrainingConfig {
             eval_every: 10_000,
             eval_episodes: 100,
             checkpoint_every: 10_000,
-            threads: 2,
+            threads: 1,
             log_interval: 10,
             criterion: None,
             save_replay: false,

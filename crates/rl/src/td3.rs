@@ -6,7 +6,7 @@ use std::path::Path;
 
 use burn::module::Module;
 use burn::optim::GradientsParams;
-use burn::tensor::{Device, Tensor};
+use burn::tensor::Device;
 use serde::{Deserialize, Serialize};
 
 use crate::actor_critic::DeterministicNets;
@@ -296,13 +296,16 @@ impl OffPolicyAlgorithm for Td3 {
         self.times.targets_s += clock.lap();
 
         // Critic loss Σ_i mean (Q_i(s, a) − y)², one Adam step on every critic.
+        // (The heads step in parallel, each on its own term: Critic::fit.)
         let (obs, actions) = (b.obs.autodiff(), b.actions.autodiff());
-        let critic_loss = sum_mse(nets.critic.forward(obs.clone(), actions), &y);
-        let critic_value = finite_loss(&critic_loss, "TD3", "critic", step)?;
-        let grads = GradientsParams::from_grads(critic_loss.backward(), &nets.critic);
-        nets.critic = nets
-            .critic_optim
-            .step(c.learning_rate, nets.critic.clone(), grads);
+        let critic_value = nets.critic.fit(
+            &mut nets.critic_optims,
+            (obs.clone(), actions),
+            y,
+            1.0,
+            c.learning_rate,
+            |loss| finite_loss(loss, "TD3", "critic", step),
+        )?;
         self.times.critic_s += clock.lap();
 
         // Delayed policy update: actor loss −mean Q_1(s, μ(s)) (+ λ·mean μ(s)²), then targets.
@@ -367,14 +370,6 @@ impl OffPolicyAlgorithm for Td3 {
     fn update_times(&self) -> UpdateTimes {
         self.times
     }
-}
-
-/// `Σ_i mean((q_i − y)²)`: the critics' summed mean-squared errors (SB3's TD3 critic loss).
-pub(crate) fn sum_mse(qs: Vec<Tensor<2>>, y: &Tensor<2>) -> Tensor<1> {
-    qs.into_iter()
-        .map(|q| (q - y.clone()).square().mean())
-        .reduce(|a, b| a + b)
-        .expect("at least one critic")
 }
 
 #[cfg(test)]
