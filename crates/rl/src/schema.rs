@@ -89,8 +89,9 @@ pub struct TrainingConfig {
     /// Steps between checkpoints (0: only at the end). 10 000.
     pub checkpoint_every: u64,
     /// Threads of rayon's pool, which steps the environments and trains the critic heads side by
-    /// side (0: rayon's default, all cores). 1: on the 2-vCPU machine two threads made a TD3
-    /// update slower, not faster (results/bench/train.md).
+    /// side (0: rayon's default, all cores). 1: on the 2-vCPU machine two threads trained TD3 no
+    /// faster — the heads' parallel critic step gains what the serial parts lose
+    /// (results/bench/train.md).
     pub threads: usize,
     /// Finished episodes between logged rows (SB3 `log_interval`, the published runs: 10).
     pub log_interval: u64,
