@@ -1,12 +1,14 @@
-//! `armgym eval RUN_DIR [--targets 100] [--seed S]`: the thesis's prediction test
-//! (THESIS_CODE.md §2.3) on a trained run's newest checkpoint: `targets` fresh targets, one
-//! episode each with the deterministic policy; success rate = successes / targets; mean
+//! `armgym eval RUN_DIR [--targets 100] [--seed S] [--deterministic]`: the thesis's prediction
+//! test (THESIS_CODE.md §2.3) on a trained run's newest checkpoint: `targets` fresh targets, one
+//! episode each, acting as the thesis's scripts did (SB3's `predict` default: SAC samples from
+//! its policy, DDPG and TD3 act deterministically; `--deterministic` makes SAC give its mean
+//! action too); success rate = successes / targets; mean
 //! reward, episode length and absolute position error summed over the *successful* episodes
 //! and divided by the number of targets (the thesis's way), and also divided by the number
 //! of successes (`*_per_success`). JSON on stdout, then a Markdown table row.
 
 use armgym_rl::reach::ReachVecEnv;
-use armgym_rl::trainer::evaluate;
+use armgym_rl::trainer::{evaluate, EvalActions};
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -21,6 +23,10 @@ pub struct EvalArgs {
     /// Seed of the targets.
     #[arg(long, default_value_t = 12345)]
     pub seed: u64,
+    /// Act with the policy's mean action (matters for SAC only); without it, as SB3's
+    /// `predict` and the thesis's prediction scripts: SAC samples.
+    #[arg(long)]
+    pub deterministic: bool,
 }
 
 /// Runs the command.
@@ -32,12 +38,19 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     armgym_rl::run::set_threads(resolved.run.training.threads);
     let spec = armgym_rl::run::env_spec(&resolved).map_err(crate::error::InputError)?;
     let mut env = ReachVecEnv::new(spec, args.targets, args.seed);
-    let rows = evaluate(agent.as_mut(), &mut env, args.seed)?;
+    let how = if args.deterministic {
+        EvalActions::Deterministic
+    } else {
+        EvalActions::Predict
+    };
+    let rows = evaluate(agent.as_mut(), &mut env, args.seed, how)?;
     let n = args.targets as f64;
     let ok: Vec<_> = rows.iter().filter(|r| r.success).collect();
     let k = ok.len() as f64;
-    let sum =
-        |f: &dyn Fn(&armgym_rl::trainer::EpisodeRow) -> f64| ok.iter().map(|r| f(r)).sum::<f64>();
+    // `+ 0.0`: an empty float sum is −0.0, which would print as "-0.0" with no successes.
+    let sum = |f: &dyn Fn(&armgym_rl::trainer::EpisodeRow) -> f64| {
+        ok.iter().map(|r| f(r)).sum::<f64>() + 0.0
+    };
     let (rew, len, ape) = (
         sum(&|r| r.reward),
         sum(&|r| f64::from(r.length)),
@@ -49,6 +62,7 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         "algorithm": agent.name(),
         "targets": args.targets,
         "seed": args.seed,
+        "actions": if args.deterministic { "deterministic" } else { "predict" },
         "successes": ok.len(),
         "success_rate": k / n,
         "mean_reward": rew / n,

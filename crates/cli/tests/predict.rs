@@ -374,6 +374,29 @@ fn committed_runs_pass_the_prediction_test() {
             ape <= bound,
             "{run}: mean absolute position error {ape} above {bound} (thesis {thesis})"
         );
+        // DDPG and TD3 act deterministically either way: `--deterministic` changes nothing.
+        let d = armgym(&[
+            "eval",
+            &dir.display().to_string(),
+            "--targets",
+            "100",
+            "--seed",
+            "12345",
+            "--deterministic",
+        ]);
+        let text_d = String::from_utf8_lossy(&d.stdout);
+        let jd: Value = serde_json::from_str(text_d.split("\n|").next().unwrap_or_default())
+            .unwrap_or_else(|e| panic!("{run}: {e}: {text_d}"));
+        assert_eq!(j["actions"], "predict", "{run}");
+        assert_eq!(jd["actions"], "deterministic", "{run}");
+        for key in [
+            "success_rate",
+            "mean_reward",
+            "mean_episode_length",
+            "mean_abs_position_error",
+        ] {
+            assert_eq!(j[key], jd[key], "{run}: {key}");
+        }
         let out = temp_dir("predict-committed");
         let p = stdout_json(&armgym(&[
             "predict",

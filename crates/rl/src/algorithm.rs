@@ -28,6 +28,15 @@ pub trait Agent {
     /// algorithm's own noise, then the configured action noise and random actions).
     fn act(&mut self, obs: &[f32], deterministic: bool, actions: &mut [f32]) -> Result<()>;
 
+    /// Actions as SB3's `predict(obs)` gives them by default (`deterministic=False`), which is
+    /// how the thesis's prediction scripts acted (THESIS_CODE §2.3): a stochastic policy (SAC)
+    /// samples from its distribution, with none of the collection-time action noise or random
+    /// actions; a deterministic policy (DDPG, TD3) gives its action, as [`Agent::act`] with
+    /// `deterministic` does (the default here).
+    fn act_predict(&mut self, obs: &[f32], actions: &mut [f32]) -> Result<()> {
+        self.act(obs, true, actions)
+    }
+
     /// Warm-up actions, before learning starts (SB3: `action_space.sample()` then the action
     /// noise): uniform in [−1, 1], then the configured action noise, clipped.
     fn act_random(&mut self, actions: &mut [f32]);

@@ -223,6 +223,25 @@ impl Sac {
         })
     }
 
+    /// The policy's actions for a batch of flat observations: samples `tanh(μ + σ ⊙ ξ)` when
+    /// `sample`, else the mean action `tanh(μ)`.
+    fn policy_actions(&mut self, obs: &[f32], sample: bool, actions: &mut [f32]) -> Result<()> {
+        let rows = rows_of("act: observations", obs.len(), self.obs_dim)?;
+        crate::error::check_len("act: actions", rows * self.act_dim, actions.len())?;
+        let mut x = matrix(obs, rows, self.obs_dim, &self.inner);
+        if let Some(c) = self.config.obs_clip {
+            x = x.clamp(-c as f32, c as f32);
+        }
+        let actor = self.actor.valid();
+        if sample {
+            let noise = normal_matrix(&mut self.rng, rows, self.act_dim, 1.0, &self.inner);
+            write_into(actor.sample(x, noise).0, actions);
+        } else {
+            write_into(actor.deterministic(x), actions);
+        }
+        Ok(())
+    }
+
     /// The configuration.
     pub fn config(&self) -> &SacConfig {
         &self.config
@@ -252,18 +271,8 @@ impl Agent for Sac {
     }
 
     fn act(&mut self, obs: &[f32], deterministic: bool, actions: &mut [f32]) -> Result<()> {
-        let rows = rows_of("act: observations", obs.len(), self.obs_dim)?;
-        crate::error::check_len("act: actions", rows * self.act_dim, actions.len())?;
-        let mut x = matrix(obs, rows, self.obs_dim, &self.inner);
-        if let Some(c) = self.config.obs_clip {
-            x = x.clamp(-c as f32, c as f32);
-        }
-        let actor = self.actor.valid();
-        if deterministic {
-            write_into(actor.deterministic(x), actions);
-        } else {
-            let noise = normal_matrix(&mut self.rng, rows, self.act_dim, 1.0, &self.inner);
-            write_into(actor.sample(x, noise).0, actions);
+        self.policy_actions(obs, !deterministic, actions)?;
+        if !deterministic {
             explore(
                 &mut self.rng,
                 actions,
@@ -273,6 +282,10 @@ impl Agent for Sac {
             );
         }
         Ok(())
+    }
+
+    fn act_predict(&mut self, obs: &[f32], actions: &mut [f32]) -> Result<()> {
+        self.policy_actions(obs, true, actions)
     }
 
     fn act_random(&mut self, actions: &mut [f32]) {
@@ -478,6 +491,55 @@ mod tests {
         assert!(wants_less.alpha() < 0.9, "α = {}", wants_less.alpha());
         // Adam moves log α by about the learning rate per step.
         assert!(wants_more.alpha() < (20.0f32 * 1.1e-2).exp());
+    }
+
+    /// SB3's `predict` default samples from the squashed Gaussian (THESIS_CODE §2.3): actions
+    /// vary from call to call around the mean action and ignore the collection-time random
+    /// actions (here every collected action would be uniform).
+    #[test]
+    fn predict_actions_sample_the_policy_without_exploration() {
+        let mut agent = Sac::new(
+            SacConfig {
+                net_arch: NetArch::relu(&[8, 8]),
+                random_action_prob: 1.0,
+                ..SacConfig::default()
+            },
+            3,
+            2,
+            5,
+            &Device::flex(),
+        )
+        .expect("valid");
+        let n = 4000;
+        let obs: Vec<f32> = (0..n).flat_map(|_| [0.3, -0.2, 0.5]).collect();
+        let mut mean = vec![0.0; 2 * n];
+        agent.act(&obs, true, &mut mean).unwrap();
+        let mut a = vec![0.0; 2 * n];
+        agent.act_predict(&obs, &mut a).unwrap();
+        // The pre-tanh samples u = atanh(a) are N(μ, σ²) with μ = atanh(mean action); the
+        // initial policy's σ is about 1, so their average is within 4.5 σ/√n of μ.
+        for j in 0..2 {
+            let u: Vec<f64> = (0..n).map(|i| f64::from(a[2 * i + j]).atanh()).collect();
+            let avg = u.iter().sum::<f64>() / n as f64;
+            let sd = (u.iter().map(|x| (x - avg).powi(2)).sum::<f64>() / n as f64).sqrt();
+            let mu = f64::from(mean[j]).atanh();
+            assert!(sd > 0.3 && sd < 3.0, "axis {j}: spread {sd}");
+            assert!(
+                (avg - mu).abs() < 4.5 * sd / (n as f64).sqrt(),
+                "axis {j}: {avg} vs {mu}"
+            );
+        }
+        // Exactly one policy sample from the agent's stream, nothing after it (with
+        // `random_action_prob = 1`, collection would replace every action by a uniform one).
+        let mut rng = agent.rng.clone();
+        let x = matrix(&obs, n, 3, &agent.inner);
+        let xi = normal_matrix(&mut rng, n, 2, 1.0, &agent.inner);
+        let mut expected = vec![0.0; 2 * n];
+        write_into(agent.actor.valid().sample(x, xi).0, &mut expected);
+        let mut b = vec![0.0; 2 * n];
+        agent.act_predict(&obs, &mut b).unwrap();
+        assert_eq!(b, expected);
+        assert!(a != b, "two calls drew the same sample");
     }
 
     #[test]

@@ -80,12 +80,24 @@ pub struct EpisodeRow {
     pub distance: f64,
 }
 
-/// Runs one episode on every copy of `env` (reset with `seed`) with the deterministic policy
-/// and returns the rows, copy order.
+/// How [`evaluate`] acts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EvalActions {
+    /// The deterministic policy ([`crate::Agent::act`] with `deterministic`): SB3's
+    /// `EvalCallback`, the periodic evaluation during training.
+    Deterministic,
+    /// SB3's `predict` default ([`crate::Agent::act_predict`]): what the thesis's prediction
+    /// test did (THESIS_CODE §2.3). Differs from `Deterministic` only for SAC, which samples.
+    Predict,
+}
+
+/// Runs one episode on every copy of `env` (reset with `seed`), acting as `how` says, and
+/// returns the rows, copy order.
 pub fn evaluate<E: EpisodeEnv + ?Sized>(
     agent: &mut dyn OffPolicyAlgorithm,
     env: &mut E,
     seed: u64,
+    how: EvalActions,
 ) -> crate::Result<Vec<EpisodeRow>> {
     let spec = env.spec();
     let n = spec.num_envs;
@@ -99,7 +111,10 @@ pub fn evaluate<E: EpisodeEnv + ?Sized>(
     let mut len = vec![0u32; n];
     while rows.iter().any(Option::is_none) {
         obs.flatten_into(&mut flat);
-        agent.act(&flat, true, &mut actions)?;
+        match how {
+            EvalActions::Deterministic => agent.act(&flat, true, &mut actions)?,
+            EvalActions::Predict => agent.act_predict(&flat, &mut actions)?,
+        }
         env.step(&actions, &mut out);
         for i in 0..n {
             if rows[i].is_some() {
@@ -549,7 +564,7 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
             return Ok(());
         };
         let seed = self.config.seed.wrapping_add(0x0e7a_1000) ^ (self.state.evaluations << 20);
-        let rows = evaluate(self.agent, env, seed)?;
+        let rows = evaluate(self.agent, env, seed, EvalActions::Deterministic)?;
         self.state.evaluations += 1;
         let n = rows.len() as f64;
         let sr = rows.iter().filter(|r| r.success).count() as f64 / n;

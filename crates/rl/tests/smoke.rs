@@ -15,7 +15,7 @@ use std::path::PathBuf;
 use armgym_rl::noise::fill_uniform;
 use armgym_rl::reach::ReachVecEnv;
 use armgym_rl::run;
-use armgym_rl::trainer::evaluate;
+use armgym_rl::trainer::{evaluate, EvalActions};
 use armgym_rl::{rng_from_seed, GoalObs, StepBuffers, VecEnv};
 
 /// Seed of the evaluation targets (not the training seed).
@@ -68,7 +68,13 @@ fn smoke_experiment_learns_to_reach() {
     let (_, mut agent) = run::load_run(&dir).expect("the run loads");
     let spec = run::env_spec(&resolved).expect("spec");
     let mut env = ReachVecEnv::new(spec.clone(), TARGETS, 0);
-    let rows = evaluate(agent.as_mut(), &mut env, EVAL_SEED).expect("evaluates");
+    let rows = evaluate(
+        agent.as_mut(),
+        &mut env,
+        EVAL_SEED,
+        EvalActions::Deterministic,
+    )
+    .expect("evaluates");
     let trained = rows.iter().filter(|r| r.success).count() as f64 / TARGETS as f64;
     let random = random_success(spec);
     let _ = std::fs::remove_dir_all(&dir);
