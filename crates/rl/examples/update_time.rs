@@ -4,7 +4,7 @@
 //! backend.
 //!
 //! ```sh
-//! cargo run --release -p armgym-rl --example update_time [-- UPDATES [THREADS]]
+//! cargo run --release -p armgym-rl --example update_time [-- UPDATES [THREADS [inside]]]
 //! ```
 
 use std::time::Instant;
@@ -92,7 +92,7 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(200);
-    // Rayon's pool (the critics' heads and Burn's matmuls) as training sets it; 0: all cores.
+    // Rayon's pool (the critic heads side by side) as training sets it; 0: all cores.
     let threads = std::env::args()
         .nth(2)
         .and_then(|s| s.parse().ok())
@@ -102,6 +102,8 @@ fn main() {
         "rayon threads: {}",
         armgym_env::rayon::current_num_threads()
     );
+    // `inside`: the updates run on a pool thread, as `armgym train` runs them; otherwise on
+    // the main thread, which hands each parallel section to the pool and waits.
     let inside = std::env::args().nth(3).is_some_and(|s| s == "inside");
     let run = || {
         let device = default_device();

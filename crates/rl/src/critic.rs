@@ -58,15 +58,29 @@ impl Critic {
         self.q_nets[0].forward(Tensor::cat(vec![obs, actions], 1))
     }
 
-    /// `min_i Q_i(s, a)` (`B × 1`): the clipped double-Q estimate. The heads are evaluated in
-    /// parallel on rayon's pool (in turn when it has one thread); the result does not depend on
-    /// the thread count.
+    /// `min_i Q_i(s, a)` (`B × 1`): the clipped double-Q estimate, for inputs without gradients
+    /// (the targets; see [`Critic::min_q_in_turn`] for the others). The heads are evaluated in
+    /// parallel on rayon's pool (in turn when it has one thread), each on a thread that flushes
+    /// subnormals to zero ([`crate::denormals`]); the result does not depend on the thread count.
     pub fn min_q(&self, obs: Tensor<2>, actions: Tensor<2>) -> Tensor<2> {
         let input = Tensor::cat(vec![obs, actions], 1);
         self.q_nets
             .par_iter()
-            .map(|q| q.forward(input.clone()))
+            .map(|q| {
+                crate::denormals::flush_denormals();
+                q.forward(input.clone())
+            })
             .collect::<Vec<_>>()
+            .into_iter()
+            .reduce(|a, b| a.min_pair(b))
+            .expect("at least one critic")
+    }
+
+    /// `min_i Q_i(s, a)` evaluated head after head on the calling thread: for inputs that
+    /// carry gradients (SAC's actor loss), so that the order in which the heads enter the
+    /// autodiff graph, and with it the order of the gradients' sums, never depends on threads.
+    pub fn min_q_in_turn(&self, obs: Tensor<2>, actions: Tensor<2>) -> Tensor<2> {
+        self.forward(obs, actions)
             .into_iter()
             .reduce(|a, b| a.min_pair(b))
             .expect("at least one critic")
@@ -78,7 +92,8 @@ impl Critic {
     /// This is the step on `Σ_i scale · mean((Q_i − y)²)` that SB3 takes with one optimizer:
     /// head `i`'s parameters enter only its own term, so their gradient is that term's, and Adam
     /// works per parameter. The heads build separate autodiff graphs and run in parallel on
-    /// rayon's pool (in turn when it has one thread), with the same numbers either way.
+    /// rayon's pool (in turn when it has one thread), each on a thread that flushes subnormals
+    /// to zero ([`crate::denormals`]), with the same numbers either way.
     ///
     /// `check` reads each head's loss before its step and refuses a non-finite one (its error
     /// is returned and that head is left as it was). `y` must carry no gradient.
@@ -105,6 +120,9 @@ impl Critic {
             .par_iter_mut()
             .zip(optimizers.par_iter_mut())
             .map(|(q, optimizer)| -> Result<f32> {
+                // Whichever thread runs a head treats subnormals as training does (denormals.rs),
+                // so the numbers do not depend on where rayon puts it.
+                crate::denormals::flush_denormals();
                 let loss = (q.forward(input.clone()) - y.clone())
                     .square()
                     .mean()

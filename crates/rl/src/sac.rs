@@ -367,7 +367,7 @@ impl OffPolicyAlgorithm for Sac {
         self.times.critic_s += clock.lap();
 
         // Eq. 4.30, actor loss J_π = mean(α log π(a|s) − min_i Q_i(s, a)) with the updated critics.
-        let min_q_pi = self.critic.clone().no_grad().min_q(obs, actions_pi);
+        let min_q_pi = self.critic.clone().no_grad().min_q_in_turn(obs, actions_pi);
         let actor_loss = (log_prob.mul_scalar(alpha) - min_q_pi).mean();
         let actor_value = finite_loss(&actor_loss, "SAC", "actor", step)?;
         let grads = GradientsParams::from_grads(actor_loss.backward(), &self.actor);
