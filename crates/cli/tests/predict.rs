@@ -340,6 +340,23 @@ const COMMITTED_RUNS: [(&str, f64, f64); 2] = [
     ("results/ur3-ddpg-e2", 0.00588, 0.00588),
 ];
 
+/// `armgym eval DIR --targets 100 --seed 12345` plus `extra`: its JSON (the part before the
+/// Markdown row).
+fn eval_json(run: &str, dir: &std::path::Path, extra: &[&str]) -> Value {
+    let dir = dir.display().to_string();
+    let mut args = vec!["eval", &dir, "--targets", "100", "--seed", "12345"];
+    args.extend_from_slice(extra);
+    let o = armgym(&args);
+    assert!(
+        o.status.success(),
+        "{run}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let text = String::from_utf8_lossy(&o.stdout);
+    let json = text.split("\n|").next().unwrap_or_default();
+    serde_json::from_str(json).unwrap_or_else(|e| panic!("{run}: {e}: {text}"))
+}
+
 /// The committed 100 000-step runs, as they are in the repository (final actor only, no
 /// checkpoints): the thesis's prediction test on 100 targets (`armgym eval`, seed 12345) must
 /// give success 1.0 and a mean absolute position error at or below the bound — the thesis's
@@ -350,24 +367,9 @@ fn committed_runs_pass_the_prediction_test() {
     // (run, bound on the mean absolute position error [m], the thesis's figure [m])
     for (run, bound, thesis) in COMMITTED_RUNS {
         let dir = root().join(run);
-        let o = armgym(&[
-            "eval",
-            &dir.display().to_string(),
-            "--targets",
-            "100",
-            "--seed",
-            "12345",
-        ]);
-        assert!(
-            o.status.success(),
-            "{run}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
-        // JSON, then the Markdown row.
-        let text = String::from_utf8_lossy(&o.stdout);
-        let json = text.split("\n|").next().unwrap_or_default();
-        let j: Value = serde_json::from_str(json).unwrap_or_else(|e| panic!("{run}: {e}: {text}"));
+        let j = eval_json(run, &dir, &[]);
         assert_eq!(j["targets"], 100, "{run}");
+        assert_eq!(j["actions"], "predict", "{run}");
         assert_eq!(j["success_rate"], 1.0, "{run}: {j}");
         let ape = j["mean_abs_position_error"].as_f64().expect("APE");
         assert!(
@@ -375,19 +377,7 @@ fn committed_runs_pass_the_prediction_test() {
             "{run}: mean absolute position error {ape} above {bound} (thesis {thesis})"
         );
         // DDPG and TD3 act deterministically either way: `--deterministic` changes nothing.
-        let d = armgym(&[
-            "eval",
-            &dir.display().to_string(),
-            "--targets",
-            "100",
-            "--seed",
-            "12345",
-            "--deterministic",
-        ]);
-        let text_d = String::from_utf8_lossy(&d.stdout);
-        let jd: Value = serde_json::from_str(text_d.split("\n|").next().unwrap_or_default())
-            .unwrap_or_else(|e| panic!("{run}: {e}: {text_d}"));
-        assert_eq!(j["actions"], "predict", "{run}");
+        let jd = eval_json(run, &dir, &["--deterministic"]);
         assert_eq!(jd["actions"], "deterministic", "{run}");
         for key in [
             "success_rate",
