@@ -1,5 +1,5 @@
 //! Where one update's time goes, part by part, on Burn's Flex CPU backend: raw matmul, a
-//! critic's forward pass, its forward + backward, Adam, and a Polyak update (thesis network sizes,
+//! critic's forward pass, its forward + backward, Burn's Adam and ours (`FusedAdam`), and a Polyak update (thesis network sizes,
 //! batch 256). Times are this thread's CPU time and the process's (all threads).
 //!
 //! ```sh
@@ -8,6 +8,7 @@
 
 use std::time::Instant;
 
+use armgym_rl::adam::FusedAdam;
 use armgym_rl::burn::module::Module;
 use armgym_rl::burn::optim::{AdamConfig, GradientsParams};
 use armgym_rl::burn::tensor::{Distribution, Tensor};
@@ -73,11 +74,26 @@ fn main() {
     });
     let mut optim = AdamConfig::new().init();
     let mut net = critic.clone();
-    time("critic forward + backward + Adam step", repeats, || {
-        let loss = net.forward(xa.clone()).square().mean();
-        let grads = GradientsParams::from_grads(loss.backward(), &net);
-        net = optim.step(1e-3, net.clone(), grads);
-    });
+    time(
+        "critic forward + backward + Burn's Adam step",
+        repeats,
+        || {
+            let loss = net.forward(xa.clone()).square().mean();
+            let grads = GradientsParams::from_grads(loss.backward(), &net);
+            net = optim.step(1e-3, net.clone(), grads);
+        },
+    );
+    let mut optim = FusedAdam::new(1e-8).init();
+    let mut net = critic.clone();
+    time(
+        "critic forward + backward + FusedAdam step",
+        repeats,
+        || {
+            let loss = net.forward(xa.clone()).square().mean();
+            let grads = GradientsParams::from_grads(loss.backward(), &net);
+            net = optim.step(1e-3, net.clone(), grads);
+        },
+    );
     let mut target = valid.clone();
     time("Polyak update of one critic", repeats, || {
         target = polyak_update(&valid, target.clone(), 0.005);

@@ -4,10 +4,11 @@
 use std::path::Path;
 
 use burn::module::Module;
-use burn::optim::{AdamConfig, ModuleOptimizer};
+use burn::optim::ModuleOptimizer;
 use burn::tensor::Device;
 
 use crate::actor::Actor;
+use crate::adam::FusedAdam;
 use crate::critic::Critic;
 use crate::error::Result;
 use crate::mlp::NetArch;
@@ -15,9 +16,10 @@ use crate::record::{load_module, load_optimizer, save_module, save_optimizer};
 use crate::rng::AgentRng;
 use crate::tensors::{matrix, write_into};
 
-/// Adam as PyTorch configures it by default (β = (0.9, 0.999), ε as given; PyTorch: 1e-8).
+/// Adam as PyTorch configures it by default (β = (0.9, 0.999), ε as given; PyTorch: 1e-8), in
+/// one pass per parameter ([`FusedAdam`]; the same numbers as Burn's `AdamConfig`).
 pub(crate) fn adam(epsilon: f64) -> ModuleOptimizer {
-    AdamConfig::new().with_epsilon(epsilon as f32).init()
+    FusedAdam::new(epsilon as f32).init()
 }
 
 /// The file of critic head `i`'s optimizer in a checkpoint directory.

@@ -49,6 +49,9 @@
 //!   returns the module (cloning a module is cheap: parameters are reference-counted tensors).
 //!   Burn's default ε is 1e-5; PyTorch's (and so SB3's) is 1e-8, applied the same way (after
 //!   bias correction). One optimizer per trained module: actor, critics, SAC's temperature.
+//!   The agents use [`adam::FusedAdam`], an `Optimizer` with Burn's `AdamState` that does
+//!   Burn's Adam arithmetic in one pass over each parameter's values instead of a dozen
+//!   whole-tensor operations (bit-identical, tested; timed in `examples/profile_parts.rs`).
 //! - **Target networks.** `module.valid()` is a copy on the device without autodiff (same
 //!   `ParamId`s; tensors are immutable, so the copy never aliases later updates). Polyak
 //!   averaging maps over parameters: a `ModuleVisitor` (`visit_float`) collects the online
@@ -67,6 +70,7 @@
 
 pub mod actor;
 mod actor_critic;
+pub mod adam;
 pub mod algorithm;
 pub mod critic;
 pub mod ddpg;
