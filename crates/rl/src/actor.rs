@@ -8,7 +8,8 @@ use crate::mlp::{Mlp, NetArch};
 use crate::rng::AgentRng;
 
 /// Deterministic policy network (SB3 `td3.policies.Actor`): MLP then tanh.
-#[derive(Module, Debug)]
+/// `Actor::default()` has no layers, a placeholder.
+#[derive(Module, Debug, Default)]
 pub struct Actor {
     /// `obs → hidden… → act_dim`, linear output.
     pub net: Mlp,

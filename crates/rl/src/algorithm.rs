@@ -4,6 +4,8 @@
 
 use std::path::Path;
 
+use burn::module::Module;
+use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Tensor};
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
@@ -295,6 +297,20 @@ impl BatchTensors {
 }
 
 /// Checks that the batch has the agent's sizes and at least one transition.
+/// `*module = optimizer.step(learning_rate, module, grads)` with the module moved into the step,
+/// not cloned: each parameter's buffer then has one owner, which [`crate::adam::FusedAdam`]
+/// updates where it lies instead of copying it first. `M::default()` is an empty placeholder
+/// (no parameters), left behind only if the step panics.
+pub(crate) fn step_in_place<M: Module + Default>(
+    optimizer: &mut ModuleOptimizer,
+    learning_rate: f64,
+    module: &mut M,
+    grads: GradientsParams,
+) {
+    let owned = std::mem::take(module);
+    *module = optimizer.step(learning_rate, owned, grads);
+}
+
 pub(crate) fn check_batch(batch: &Batch, obs_dim: usize, act_dim: usize) -> Result<()> {
     if batch.len == 0 {
         return Err(RlError::EmptyBuffer("an update needs a non-empty batch"));

@@ -6,6 +6,7 @@ use burn::module::Module;
 use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Tensor};
 
+use crate::algorithm::step_in_place;
 use crate::error::Result;
 use crate::mlp::{Mlp, NetArch};
 use crate::rng::AgentRng;
@@ -129,7 +130,7 @@ impl Critic {
                     .mul_scalar(scale);
                 let value = check(&loss)?;
                 let grads = GradientsParams::from_grads(loss.backward(), &*q);
-                *q = optimizer.step(learning_rate, q.clone(), grads);
+                step_in_place(optimizer, learning_rate, q, grads);
                 Ok(value)
             })
             .collect::<Vec<_>>();

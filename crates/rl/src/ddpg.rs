@@ -12,8 +12,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::actor_critic::DeterministicNets;
 use crate::algorithm::{
-    check_batch, finite_loss, require, rows_of, Agent, AgentState, BatchTensors, Lap, Losses,
-    OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
+    check_batch, finite_loss, require, rows_of, step_in_place, Agent, AgentState, BatchTensors,
+    Lap, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
 };
 use crate::error::Result;
 use crate::mlp::NetArch;
@@ -272,9 +272,12 @@ impl OffPolicyAlgorithm for Ddpg {
         }
         let actor_value = finite_loss(&actor_loss, "DDPG", "actor", step)?;
         let grads = GradientsParams::from_grads(actor_loss.backward(), &nets.actor);
-        nets.actor = nets
-            .actor_optim
-            .step(c.learning_rate, nets.actor.clone(), grads);
+        step_in_place(
+            &mut nets.actor_optim,
+            c.learning_rate,
+            &mut nets.actor,
+            grads,
+        );
         self.times.actor_s += clock.lap();
 
         // Soft target updates θ' ← τθ + (1 − τ)θ'.

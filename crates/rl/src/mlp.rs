@@ -52,6 +52,16 @@ impl Default for NetArch {
     }
 }
 
+impl Default for Mlp {
+    fn default() -> Self {
+        Self {
+            layers: Vec::new(),
+            activation: Activation::Relu,
+            linear_output: true,
+        }
+    }
+}
+
 impl NetArch {
     /// The given hidden sizes with ReLU.
     pub fn relu(hidden: &[usize]) -> Self {
@@ -63,6 +73,7 @@ impl NetArch {
 }
 
 /// A fully connected network: `Linear → act → … → Linear`, with or without an output layer.
+/// `Mlp::default()` has no layers (the identity), a placeholder.
 ///
 /// Without an output layer (`output: None`) the activation follows the last hidden layer too:
 /// the shared latent of SAC's actor (SB3 `create_mlp(…, output_dim = -1)`).

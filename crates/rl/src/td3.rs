@@ -11,8 +11,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::actor_critic::DeterministicNets;
 use crate::algorithm::{
-    check_batch, finite_loss, normal_matrix, require, rows_of, Agent, AgentState, BatchTensors,
-    Lap, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
+    check_batch, finite_loss, normal_matrix, require, rows_of, step_in_place, Agent, AgentState,
+    BatchTensors, Lap, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
 };
 use crate::error::Result;
 use crate::mlp::NetArch;
@@ -324,9 +324,12 @@ impl OffPolicyAlgorithm for Td3 {
             }
             actor_value = Some(finite_loss(&actor_loss, "TD3", "actor", step)?);
             let grads = GradientsParams::from_grads(actor_loss.backward(), &nets.actor);
-            nets.actor = nets
-                .actor_optim
-                .step(c.learning_rate, nets.actor.clone(), grads);
+            step_in_place(
+                &mut nets.actor_optim,
+                c.learning_rate,
+                &mut nets.actor,
+                grads,
+            );
             self.times.actor_s += clock.lap();
             // Soft target updates θ' ← τθ + (1 − τ)θ'.
             nets.critic_target = polyak_update(&nets.critic, nets.critic_target.clone(), c.tau);
