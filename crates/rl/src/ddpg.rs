@@ -322,3 +322,61 @@ impl OffPolicyAlgorithm for Ddpg {
         self.times
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::numpy_reference::{assert_net, assert_value, load};
+
+    /// Four updates from the same networks and batches as the float64 numpy reference
+    /// (`tests/data/deterministic_reference.py`, DDPG = TD3 with one critic, the actor every
+    /// update, no target smoothing): every loss and parameter agrees.
+    #[test]
+    fn updates_match_the_numpy_reference() {
+        let case = load("ddpg");
+        assert_eq!(case.policy_delay, 1);
+        let config = DdpgConfig {
+            learning_rate: case.learning_rate,
+            adam_epsilon: case.adam_epsilon,
+            gamma: case.gamma,
+            tau: case.tau,
+            n_critics: case.n_critics,
+            net_arch: NetArch::relu(&case.hidden),
+            ..DdpgConfig::default()
+        };
+        let device = Device::flex();
+        let mut agent = Ddpg::new(config, case.obs_dim, case.act_dim, 0, &device).expect("valid");
+        let autodiff = device.clone().autodiff();
+        agent.nets.actor = case.actor(&autodiff);
+        agent.nets.critic = case.critic(&autodiff);
+        agent.nets.actor_target = agent.nets.actor.valid();
+        agent.nets.critic_target = agent.nets.critic.valid();
+        for (i, step) in case.steps.iter().enumerate() {
+            let losses = agent.update(&case.batch(i)).expect("finite");
+            assert_value(
+                losses.critic,
+                step.critic_loss,
+                1e-5,
+                &format!("critic loss {i}"),
+            );
+            let want = step.actor_loss.expect("DDPG updates its actor every step");
+            let got = losses.actor.expect("DDPG updates its actor every step");
+            assert_value(got, want, 1e-5, &format!("actor loss {i}"));
+        }
+        let (nets, want) = (&agent.nets, &case.after);
+        assert_net(&nets.actor.net, &want.actor, 1e-5, "actor");
+        assert_net(
+            &nets.actor_target.net,
+            &want.actor_target,
+            1e-5,
+            "actor target",
+        );
+        assert_net(&nets.critic.q_nets[0], &want.critics[0], 1e-5, "critic");
+        assert_net(
+            &nets.critic_target.q_nets[0],
+            &want.critic_targets[0],
+            1e-5,
+            "critic target",
+        );
+    }
+}

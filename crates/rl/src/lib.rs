@@ -80,6 +80,8 @@ pub mod gaussian;
 pub mod her;
 pub mod mlp;
 pub mod noise;
+#[cfg(test)]
+mod numpy_reference;
 pub mod polyak;
 pub mod reach;
 pub mod record;

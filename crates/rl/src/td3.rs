@@ -549,6 +549,64 @@ mod tests {
         std::fs::remove_dir_all(&dir).ok();
     }
 
+    /// Six updates (three with the delayed actor and Polyak step) from the same networks and
+    /// batches as the float64 numpy reference (`tests/data/deterministic_reference.py`:
+    /// hand-written backpropagation, checked against finite differences, and PyTorch's Adam;
+    /// smoothing noise 0): every loss and every parameter of actor, critics and targets agree.
+    #[test]
+    fn updates_match_the_numpy_reference() {
+        use crate::numpy_reference::{assert_net, assert_value, load};
+        let case = load("td3");
+        let config = Td3Config {
+            learning_rate: case.learning_rate,
+            adam_epsilon: case.adam_epsilon,
+            gamma: case.gamma,
+            tau: case.tau,
+            policy_delay: case.policy_delay,
+            n_critics: case.n_critics,
+            target_policy_noise: 0.0,
+            net_arch: NetArch::relu(&case.hidden),
+            ..Td3Config::default()
+        };
+        let device = Device::flex();
+        let mut agent = Td3::new(config, case.obs_dim, case.act_dim, 0, &device).expect("valid");
+        let autodiff = device.clone().autodiff();
+        agent.set_networks(case.actor(&autodiff), case.critic(&autodiff));
+        for (i, step) in case.steps.iter().enumerate() {
+            let losses = agent.update(&case.batch(i)).expect("finite");
+            assert_value(
+                losses.critic,
+                step.critic_loss,
+                1e-5,
+                &format!("critic loss {i}"),
+            );
+            match (losses.actor, step.actor_loss) {
+                (Some(got), Some(want)) => {
+                    assert_value(got, want, 1e-5, &format!("actor loss {i}"))
+                }
+                (None, None) => {}
+                other => panic!("update {i}: actor updated {other:?}"),
+            }
+        }
+        let (nets, want) = (&agent.nets, &case.after);
+        assert_net(&nets.actor.net, &want.actor, 1e-5, "actor");
+        assert_net(
+            &nets.actor_target.net,
+            &want.actor_target,
+            1e-5,
+            "actor target",
+        );
+        for i in 0..case.n_critics {
+            assert_net(&nets.critic.q_nets[i], &want.critics[i], 1e-5, "critic");
+            assert_net(
+                &nets.critic_target.q_nets[i],
+                &want.critic_targets[i],
+                1e-5,
+                "critic target",
+            );
+        }
+    }
+
     #[test]
     fn config_rejects_unknown_keys_and_reads_sb3_forms() {
         let config: Td3Config = toml::from_str(

@@ -1,0 +1,150 @@
+//! Test support: the float64 numpy reference updates of TD3 and DDPG
+//! (`tests/data/deterministic_reference.py`, hand-written backpropagation and PyTorch's Adam),
+//! read into networks, batches and expected values.
+
+use burn::tensor::Device;
+use serde::Deserialize;
+
+use crate::actor::Actor;
+use crate::critic::Critic;
+use crate::mlp::{linear_from_values, Activation, Mlp};
+use crate::replay::Batch;
+use crate::tensors::to_vec;
+
+/// One affine layer, `w` row-major `in × out` (Burn's layout).
+#[derive(Deserialize)]
+pub struct Layer {
+    pub w: Vec<f64>,
+    pub b: Vec<f64>,
+    #[serde(rename = "in")]
+    pub d_in: usize,
+    pub out: usize,
+}
+
+#[derive(Deserialize)]
+pub struct RefBatch {
+    pub obs: Vec<f64>,
+    pub next_obs: Vec<f64>,
+    pub actions: Vec<f64>,
+    pub rewards: Vec<f64>,
+    pub terminated: Vec<f64>,
+}
+
+#[derive(Deserialize)]
+pub struct RefStep {
+    pub critic_loss: f64,
+    pub actor_loss: Option<f64>,
+}
+
+#[derive(Deserialize)]
+pub struct Final {
+    pub actor: Vec<Layer>,
+    pub actor_target: Vec<Layer>,
+    pub critics: Vec<Vec<Layer>>,
+    pub critic_targets: Vec<Vec<Layer>>,
+}
+
+/// One reference run: settings, initial networks, the batches of each update, the losses of
+/// each update and the networks after the last.
+#[derive(Deserialize)]
+pub struct Case {
+    pub gamma: f64,
+    pub tau: f64,
+    pub learning_rate: f64,
+    pub adam_epsilon: f64,
+    pub n_critics: usize,
+    pub policy_delay: u64,
+    pub hidden: Vec<usize>,
+    pub obs_dim: usize,
+    pub act_dim: usize,
+    pub actor: Vec<Layer>,
+    pub critics: Vec<Vec<Layer>>,
+    pub batches: Vec<RefBatch>,
+    pub steps: Vec<RefStep>,
+    #[serde(rename = "final")]
+    pub after: Final,
+}
+
+/// The case `name` (`"td3"` or `"ddpg"`) of the committed reference file.
+pub fn load(name: &str) -> Case {
+    let text = include_str!("../tests/data/deterministic_reference.json");
+    let mut all: std::collections::HashMap<String, Case> =
+        serde_json::from_str(text).expect("the reference file parses");
+    all.remove(name).expect("the case is in the file")
+}
+
+fn f32s(values: &[f64]) -> Vec<f32> {
+    values.iter().map(|&v| v as f32).collect()
+}
+
+fn mlp(layers: &[Layer], device: &Device) -> Mlp {
+    let layers = layers
+        .iter()
+        .map(|l| linear_from_values(&f32s(&l.w), &f32s(&l.b), l.d_in, l.out, device))
+        .collect();
+    Mlp::from_layers(layers, Activation::Relu, true)
+}
+
+impl Case {
+    /// The initial actor (tanh after its linear output layer, as [`Actor`] applies it).
+    pub fn actor(&self, device: &Device) -> Actor {
+        Actor {
+            net: mlp(&self.actor, device),
+        }
+    }
+
+    /// The initial critics.
+    pub fn critic(&self, device: &Device) -> Critic {
+        Critic {
+            q_nets: self.critics.iter().map(|c| mlp(c, device)).collect(),
+        }
+    }
+
+    /// Update `i`'s batch.
+    pub fn batch(&self, i: usize) -> Batch {
+        let b = &self.batches[i];
+        let mut batch = Batch::new(b.rewards.len(), self.obs_dim, self.act_dim);
+        batch.obs.copy_from_slice(&f32s(&b.obs));
+        batch.next_obs.copy_from_slice(&f32s(&b.next_obs));
+        batch.actions.copy_from_slice(&f32s(&b.actions));
+        batch.rewards.copy_from_slice(&f32s(&b.rewards));
+        batch.terminated.copy_from_slice(&f32s(&b.terminated));
+        batch
+    }
+}
+
+/// Asserts that `net`'s parameters (each layer's weight, then bias) equal `want` to within
+/// `tol` (absolute).
+pub fn assert_net(net: &Mlp, want: &[Layer], tol: f64, what: &str) {
+    assert_eq!(net.layers.len(), want.len(), "{what}: layer count");
+    for (k, (layer, w)) in net.layers.iter().zip(want).enumerate() {
+        let weight = to_vec(layer.weight.val().inner());
+        let bias = to_vec(
+            layer
+                .bias
+                .as_ref()
+                .expect("the layers have biases")
+                .val()
+                .inner(),
+        );
+        for (name, got, want) in [("weight", &weight, &w.w), ("bias", &bias, &w.b)] {
+            assert_eq!(got.len(), want.len(), "{what} layer {k} {name}: size");
+            for (i, (g, r)) in got.iter().zip(want.iter()).enumerate() {
+                assert!(
+                    (f64::from(*g) - r).abs() <= tol,
+                    "{what} layer {k} {name}[{i}]: {g} vs reference {r}"
+                );
+            }
+        }
+    }
+}
+
+/// Asserts `got` (f32) equals the reference `want` to within `tol` relative (and absolute
+/// near zero).
+pub fn assert_value(got: f32, want: f64, tol: f64, what: &str) {
+    let err = (f64::from(got) - want).abs();
+    assert!(
+        err <= tol * want.abs().max(1.0),
+        "{what}: {got} vs reference {want}"
+    );
+}
