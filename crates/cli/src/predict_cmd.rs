@@ -1,11 +1,13 @@
-//! `armgym predict RUN_DIR [--target x,y,z|random] [--out DIR] [--seed S]`: one episode of a
+//! `armgym predict RUN_DIR [--target x,y,z|random] [--out DIR] [--seed S] [--deterministic]`: one episode of a
 //! trained run's policy towards one target, the end-effector path, and its smoothing by a cubic
 //! B-spline as in the thesis's static-target test (THESIS_CODE.md §2.4, §7.5).
 //!
 //! * The run is loaded exactly as `armgym eval` loads it (resolved `config.toml`, newest
-//!   checkpoint = the final one of a finished run). Actions are the **deterministic** policy's,
-//!   as `armgym eval` and the trainer's evaluations use; the thesis's scripts called SB3's
-//!   `predict` with its default `deterministic=False`, which only changes SAC (it samples).
+//!   checkpoint = the final one of a finished run), and acts as `armgym eval` does: as the
+//!   thesis's scripts did, through SB3's `predict` with its default `deterministic=False`
+//!   ([`armgym_rl::Agent::act_predict`]: a SAC policy samples, without exploration noise), or
+//!   with `--deterministic` the policy's mean action. DDPG and TD3 are deterministic either
+//!   way.
 //! * Target: `--target x,y,z` (m); `--target random`, the first target of
 //!   `armgym eval --seed S` (environment 0 of a batch seeded with S); without it, the thesis's
 //!   static target, Target-box centre + (size_x/4, −size_y/4, 0). A target outside the task's
@@ -61,6 +63,10 @@ pub struct PredictArgs {
     /// Seed of the environment's random stream (draws the target of `--target random`).
     #[arg(long, default_value_t = 12345)]
     pub seed: u64,
+    /// Act with the policy's mean action (SAC) instead of as SB3's `predict` does by default
+    /// (SAC samples its policy); DDPG and TD3 are deterministic either way.
+    #[arg(long)]
+    pub deterministic: bool,
 }
 
 /// Which target the user asked for.
@@ -234,6 +240,7 @@ fn run_episode(
     agent: &mut dyn armgym_rl::OffPolicyAlgorithm,
     env: &mut Env,
     target: [f64; 3],
+    deterministic: bool,
 ) -> anyhow::Result<Episode> {
     let mut obs = env.reset_with_target(target);
     let mut path = vec![env.position()];
@@ -249,7 +256,11 @@ fn run_episode(
     };
     // The environment truncates at max_steps (≥ 1); the bound only guards the loop.
     while ep.steps <= max_steps {
-        agent.act(&obs, true, &mut action)?;
+        if deterministic {
+            agent.act(&obs, true, &mut action)?;
+        } else {
+            agent.act_predict(&obs, &mut action)?;
+        }
         let step = env.step(action);
         path.push(env.position());
         ep.steps += 1;
@@ -407,7 +418,7 @@ pub fn run(args: &PredictArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         );
     }
 
-    let ep = run_episode(agent.as_mut(), &mut env, target)?;
+    let ep = run_episode(agent.as_mut(), &mut env, target, args.deterministic)?;
     let smooth =
         smooth_path(&ep.path).map_err(|e| anyhow::anyhow!("cannot smooth the path: {e}"))?;
 
@@ -444,7 +455,7 @@ pub fn run(args: &PredictArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         "algorithm": agent.name(),
         "robot": spec.robot().name(),
         "task": task.name,
-        "deterministic": true,
+        "actions": if args.deterministic { "deterministic" } else { "predict" },
         "seed": args.seed,
         "target": target,
         "target_source": source,

@@ -122,7 +122,7 @@ fn predict_static_target_json_files_and_the_thesis_fit() {
     );
     assert_eq!(j["target_source"], "static");
     assert_eq!(j["target_in_target_box"], true);
-    assert_eq!(j["deterministic"], true);
+    assert_eq!(j["actions"], "predict");
     assert_eq!(j["algorithm"], "TD3");
 
     let path = points(&j["path"]);
@@ -395,5 +395,16 @@ fn committed_runs_pass_the_prediction_test() {
             &out.display().to_string(),
         ]));
         assert_eq!(p["success"], true, "{run}: {p}");
+        assert_eq!(p["actions"], "predict", "{run}");
+        // The same path with `--deterministic` (DDPG, TD3).
+        let pd = stdout_json(&armgym(&[
+            "predict",
+            &dir.display().to_string(),
+            "--out",
+            &out.display().to_string(),
+            "--deterministic",
+        ]));
+        assert_eq!(pd["actions"], "deterministic", "{run}");
+        assert_eq!(p["path"], pd["path"], "{run}");
     }
 }

@@ -85,6 +85,15 @@ impl DeterministicNets {
         }
     }
 
+    /// Replaces actor and critics (moved to the autodiff device); the targets become copies
+    /// of them. Optimizer states are kept.
+    pub fn set_networks(&mut self, actor: Actor, critic: Critic) {
+        self.actor = actor.fork(&self.device);
+        self.critic = critic.fork(&self.device);
+        self.actor_target = self.actor.valid();
+        self.critic_target = self.critic.valid();
+    }
+
     /// `μ(s)` for a batch of flat observations, without autodiff, into `out`.
     pub fn act(
         &self,

@@ -326,7 +326,7 @@ impl OffPolicyAlgorithm for Ddpg {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::numpy_reference::{assert_net, assert_value, load};
+    use crate::numpy_reference::{check_final, check_updates, load};
 
     /// Four updates from the same networks and batches as the float64 numpy reference
     /// (`tests/data/deterministic_reference.py`, DDPG = TD3 with one critic, the actor every
@@ -347,36 +347,10 @@ mod tests {
         let device = Device::flex();
         let mut agent = Ddpg::new(config, case.obs_dim, case.act_dim, 0, &device).expect("valid");
         let autodiff = device.clone().autodiff();
-        agent.nets.actor = case.actor(&autodiff);
-        agent.nets.critic = case.critic(&autodiff);
-        agent.nets.actor_target = agent.nets.actor.valid();
-        agent.nets.critic_target = agent.nets.critic.valid();
-        for (i, step) in case.steps.iter().enumerate() {
-            let losses = agent.update(&case.batch(i)).expect("finite");
-            assert_value(
-                losses.critic,
-                step.critic_loss,
-                1e-5,
-                &format!("critic loss {i}"),
-            );
-            let want = step.actor_loss.expect("DDPG updates its actor every step");
-            let got = losses.actor.expect("DDPG updates its actor every step");
-            assert_value(got, want, 1e-5, &format!("actor loss {i}"));
-        }
-        let (nets, want) = (&agent.nets, &case.after);
-        assert_net(&nets.actor.net, &want.actor, 1e-5, "actor");
-        assert_net(
-            &nets.actor_target.net,
-            &want.actor_target,
-            1e-5,
-            "actor target",
-        );
-        assert_net(&nets.critic.q_nets[0], &want.critics[0], 1e-5, "critic");
-        assert_net(
-            &nets.critic_target.q_nets[0],
-            &want.critic_targets[0],
-            1e-5,
-            "critic target",
-        );
+        agent
+            .nets
+            .set_networks(case.actor(&autodiff), case.critic(&autodiff));
+        check_updates(&mut agent, &case);
+        check_final(&agent.nets, &case);
     }
 }

@@ -6,6 +6,8 @@ use burn::tensor::Device;
 use serde::Deserialize;
 
 use crate::actor::Actor;
+use crate::actor_critic::DeterministicNets;
+use crate::algorithm::OffPolicyAlgorithm;
 use crate::critic::Critic;
 use crate::mlp::{linear_from_values, Activation, Mlp};
 use crate::replay::Batch;
@@ -147,4 +149,46 @@ pub fn assert_value(got: f32, want: f64, tol: f64, what: &str) {
         err <= tol * want.abs().max(1.0),
         "{what}: {got} vs reference {want}"
     );
+}
+
+/// Runs the case's updates on `agent` (built with the case's settings and networks) and checks
+/// each update's critic loss, and its actor loss where the reference updated the actor.
+pub fn check_updates(agent: &mut dyn OffPolicyAlgorithm, case: &Case) {
+    for (i, step) in case.steps.iter().enumerate() {
+        let losses = agent.update(&case.batch(i)).expect("finite");
+        assert_value(
+            losses.critic,
+            step.critic_loss,
+            1e-5,
+            &format!("critic loss {i}"),
+        );
+        match (losses.actor, step.actor_loss) {
+            (Some(got), Some(want)) => assert_value(got, want, 1e-5, &format!("actor loss {i}")),
+            (None, None) => {}
+            other => panic!("update {i}: actor update (ours, reference) {other:?}"),
+        }
+    }
+}
+
+/// Checks every parameter of actor, critics and their targets against the reference's after
+/// its last update.
+pub fn check_final(nets: &DeterministicNets, case: &Case) {
+    let want = &case.after;
+    assert_net(&nets.actor.net, &want.actor, 1e-5, "actor");
+    assert_net(
+        &nets.actor_target.net,
+        &want.actor_target,
+        1e-5,
+        "actor target",
+    );
+    assert_eq!(nets.critic.len(), case.n_critics, "critic count");
+    for i in 0..case.n_critics {
+        assert_net(&nets.critic.q_nets[i], &want.critics[i], 1e-5, "critic");
+        assert_net(
+            &nets.critic_target.q_nets[i],
+            &want.critic_targets[i],
+            1e-5,
+            "critic target",
+        );
+    }
 }

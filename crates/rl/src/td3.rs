@@ -212,10 +212,7 @@ impl Td3 {
     /// Replaces the online networks (and resets the targets to them): for tests and for
     /// importing weights.
     pub fn set_networks(&mut self, actor: crate::actor::Actor, critic: crate::critic::Critic) {
-        self.nets.actor = actor.fork(&self.nets.device);
-        self.nets.critic = critic.fork(&self.nets.device);
-        self.nets.actor_target = self.nets.actor.valid();
-        self.nets.critic_target = self.nets.critic.valid();
+        self.nets.set_networks(actor, critic);
     }
 }
 
@@ -555,7 +552,7 @@ mod tests {
     /// smoothing noise 0): every loss and every parameter of actor, critics and targets agree.
     #[test]
     fn updates_match_the_numpy_reference() {
-        use crate::numpy_reference::{assert_net, assert_value, load};
+        use crate::numpy_reference::{check_final, check_updates, load};
         let case = load("td3");
         let config = Td3Config {
             learning_rate: case.learning_rate,
@@ -572,39 +569,8 @@ mod tests {
         let mut agent = Td3::new(config, case.obs_dim, case.act_dim, 0, &device).expect("valid");
         let autodiff = device.clone().autodiff();
         agent.set_networks(case.actor(&autodiff), case.critic(&autodiff));
-        for (i, step) in case.steps.iter().enumerate() {
-            let losses = agent.update(&case.batch(i)).expect("finite");
-            assert_value(
-                losses.critic,
-                step.critic_loss,
-                1e-5,
-                &format!("critic loss {i}"),
-            );
-            match (losses.actor, step.actor_loss) {
-                (Some(got), Some(want)) => {
-                    assert_value(got, want, 1e-5, &format!("actor loss {i}"))
-                }
-                (None, None) => {}
-                other => panic!("update {i}: actor updated {other:?}"),
-            }
-        }
-        let (nets, want) = (&agent.nets, &case.after);
-        assert_net(&nets.actor.net, &want.actor, 1e-5, "actor");
-        assert_net(
-            &nets.actor_target.net,
-            &want.actor_target,
-            1e-5,
-            "actor target",
-        );
-        for i in 0..case.n_critics {
-            assert_net(&nets.critic.q_nets[i], &want.critics[i], 1e-5, "critic");
-            assert_net(
-                &nets.critic_target.q_nets[i],
-                &want.critic_targets[i],
-                1e-5,
-                "critic target",
-            );
-        }
+        check_updates(&mut agent, &case);
+        check_final(&agent.nets, &case);
     }
 
     #[test]
