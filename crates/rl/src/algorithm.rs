@@ -296,7 +296,6 @@ impl BatchTensors {
     }
 }
 
-/// Checks that the batch has the agent's sizes and at least one transition.
 /// `*module = optimizer.step(learning_rate, module, grads)` with the module moved into the step,
 /// not cloned: each parameter's buffer then has one owner, which [`crate::adam::FusedAdam`]
 /// updates where it lies instead of copying it first. `M::default()` is an empty placeholder
@@ -311,6 +310,7 @@ pub(crate) fn step_in_place<M: Module + Default>(
     *module = optimizer.step(learning_rate, owned, grads);
 }
 
+/// Checks that the batch has the agent's sizes and at least one transition.
 pub(crate) fn check_batch(batch: &Batch, obs_dim: usize, act_dim: usize) -> Result<()> {
     if batch.len == 0 {
         return Err(RlError::EmptyBuffer("an update needs a non-empty batch"));
