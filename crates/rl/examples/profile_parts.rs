@@ -1,6 +1,7 @@
 //! Where one update's time goes, part by part, on Burn's Flex CPU backend: raw matmul, a
-//! critic's forward pass, its forward + backward, Burn's Adam and ours (`FusedAdam`), and a Polyak update (thesis network sizes,
-//! batch 256). Times are this thread's CPU time and the process's (all threads).
+//! critic's forward pass, its forward + backward, the step of Burn's Adam and of ours
+//! (`FusedAdam`, alternating), and a Polyak update (thesis network sizes, batch 256). Times are
+//! wall time and the process's CPU time (all threads).
 //!
 //! ```sh
 //! cargo run --release -p armgym-rl --example profile_parts [-- REPEATS]
@@ -72,28 +73,31 @@ fn main() {
         let loss = critic.forward(xa.clone()).square().mean();
         let _ = GradientsParams::from_grads(loss.backward(), &critic);
     });
-    let mut optim = AdamConfig::new().init();
-    let mut net = critic.clone();
-    time(
-        "critic forward + backward + Burn's Adam step",
-        repeats,
-        || {
-            let loss = net.forward(xa.clone()).square().mean();
-            let grads = GradientsParams::from_grads(loss.backward(), &net);
-            net = optim.step(1e-3, net.clone(), grads);
-        },
-    );
-    let mut optim = FusedAdam::new(1e-8).init();
-    let mut net = critic.clone();
-    time(
-        "critic forward + backward + FusedAdam step",
-        repeats,
-        || {
-            let loss = net.forward(xa.clone()).square().mean();
-            let grads = GradientsParams::from_grads(loss.backward(), &net);
-            net = optim.step(1e-3, net.clone(), grads);
-        },
-    );
+    // The two optimizers' steps alone, alternating update by update so that both see the same
+    // machine (its speed drifts), each on its own copy of the critic; the module is moved into
+    // the step as the agents do (algorithm::step_in_place).
+    let mut optims = [
+        AdamConfig::new().with_epsilon(1e-8).init(),
+        FusedAdam::new(1e-8).init(),
+    ];
+    let mut nets = [critic.clone(), critic.clone()];
+    let mut step_s = [0.0f64; 2];
+    for round in 0..repeats + 5 {
+        for k in 0..2 {
+            let loss = nets[k].forward(xa.clone()).square().mean();
+            let grads = GradientsParams::from_grads(loss.backward(), &nets[k]);
+            let start = Instant::now();
+            let owned = std::mem::take(&mut nets[k]);
+            nets[k] = optims[k].step(1e-3, owned, grads);
+            if round >= 5 {
+                step_s[k] += start.elapsed().as_secs_f64();
+            }
+        }
+    }
+    for (name, s) in ["Burn's Adam", "FusedAdam"].iter().zip(step_s) {
+        let label = format!("{name} step of one critic (135k values)");
+        println!("{label:<44} {:8.3} ms wall", s * 1e3 / repeats as f64);
+    }
     let mut target = valid.clone();
     time("Polyak update of one critic", repeats, || {
         target = polyak_update(&valid, target.clone(), 0.005);
