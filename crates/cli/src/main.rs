@@ -16,6 +16,7 @@ mod eval_cmd;
 mod files;
 mod fk_cmd;
 mod ik_cmd;
+mod malloc;
 mod plot;
 mod predict_cmd;
 mod rollout_cmd;
@@ -89,6 +90,7 @@ enum Bench {
 }
 
 fn main() -> ExitCode {
+    malloc::keep_freed_blocks();
     let cli = Cli::parse();
     // Commands write CSV through one buffered, locked handle: row-by-row `println!` would lock
     // and flush per line.
