@@ -89,9 +89,9 @@ pub struct TrainingConfig {
     /// Steps between checkpoints (0: only at the end). 10 000.
     pub checkpoint_every: u64,
     /// Threads of rayon's pool, which steps the environments and trains the critic heads side by
-    /// side (0: rayon's default, all cores). 1: on the 2-vCPU machine two threads trained TD3 no
-    /// faster — the heads' parallel critic step gains what the serial parts lose
-    /// (results/bench/train.md).
+    /// side (0: rayon's default, all cores). Default 1; the thesis experiments set 2, a few per
+    /// cent faster on the 2-vCPU machine (the heads' parallel critic step gains a little more
+    /// than the serial parts lose, results/bench/train.md). The numbers do not depend on it.
     pub threads: usize,
     /// Finished episodes between logged rows (SB3 `log_interval`, the published runs: 10).
     pub log_interval: u64,
