@@ -2,8 +2,10 @@
 //! more (one 256 × 256 f32 activation or gradient is 256 KiB, and an update makes dozens) back
 //! to the kernel and maps a fresh one on the next request: a page fault per 4 KiB each time, and
 //! with two threads each unmapping costs a TLB shootdown across the CPUs. Keeping such blocks in
-//! the heap cut the page faults of `update_time` (two threads) from 29 000 to 6 900 and its TD3
-//! update from 5.79 to 5.50 ms (results/bench/train.md). One thread gains nothing measurable.
+//! the heap (the same settings given to the `update_time` example through `GLIBC_TUNABLES`) cut
+//! its page faults on two threads from 29 000 to 6 900 and its TD3 update by 0.3–1.1 ms;
+//! `armgym bench train --threads 2` went from 147 to 152–166 steps/s (results/bench/train.md).
+//! One thread gains nothing measurable.
 
 /// Keeps large freed blocks in the heap (mmap threshold 64 MiB, trim threshold 1 GiB, top pad
 /// 64 MiB). Call once, first thing in `main`, before any thread starts. A no-op where the C
