@@ -115,7 +115,7 @@ fn main() {
         time(&mut sac, updates);
     };
     if inside {
-        armgym_env::rayon::scope(|_| run());
+        armgym_rl::warm_pool::with_warm_workers(run);
     } else {
         run();
     }

@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use armgym_env::rayon;
 use burn::module::Module;
 use burn::optim::ModuleOptimizer;
 use burn::tensor::Device;
@@ -12,6 +13,7 @@ use crate::adam::FusedAdam;
 use crate::critic::Critic;
 use crate::error::Result;
 use crate::mlp::NetArch;
+use crate::polyak::polyak_update;
 use crate::record::{load_module, load_optimizer, save_module, save_optimizer};
 use crate::rng::AgentRng;
 use crate::tensors::{matrix, write_into};
@@ -92,6 +94,23 @@ impl DeterministicNets {
         self.critic = critic.fork(&self.device);
         self.actor_target = self.actor.valid();
         self.critic_target = self.critic.valid();
+    }
+
+    /// The soft target updates `θ' ← τθ + (1 − τ)θ'` of critics and actor, side by side on
+    /// rayon's pool, each target blended where it lies ([`polyak_update`]).
+    pub fn soft_update_targets(&mut self, tau: f64) {
+        let critic_target = std::mem::take(&mut self.critic_target);
+        let actor_target = std::mem::take(&mut self.actor_target);
+        (self.critic_target, self.actor_target) = rayon::join(
+            || {
+                crate::denormals::flush_denormals();
+                polyak_update(&self.critic, critic_target, tau)
+            },
+            || {
+                crate::denormals::flush_denormals();
+                polyak_update(&self.actor, actor_target, tau)
+            },
+        );
     }
 
     /// `μ(s)` for a batch of flat observations, without autodiff, into `out`.

@@ -331,7 +331,16 @@ pub(crate) fn finite_loss(
     name: &'static str,
     step: u64,
 ) -> Result<f32> {
-    let value = loss.clone().into_scalar::<f32>();
+    finite_value(loss.clone().into_scalar::<f32>(), algorithm, name, step)
+}
+
+/// `value` if it is finite, or the error naming the update step (see [`finite_loss`]).
+pub(crate) fn finite_value(
+    value: f32,
+    algorithm: &'static str,
+    name: &'static str,
+    step: u64,
+) -> Result<f32> {
     if value.is_finite() {
         Ok(value)
     } else {

@@ -12,7 +12,8 @@ use crate::mlp::{Mlp, NetArch};
 use crate::rng::AgentRng;
 
 /// `n` critics `Q_i(s, a) = MLP_i([s, a])` (SB3 `ContinuousCritic`, `n_critics` heads).
-#[derive(Module, Debug)]
+/// `Critic::default()` has no heads, a placeholder.
+#[derive(Module, Debug, Default)]
 pub struct Critic {
     /// One network `[obs, act] → hidden… → 1` per critic.
     pub q_nets: Vec<Mlp>,

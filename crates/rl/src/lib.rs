@@ -77,6 +77,7 @@ pub mod ddpg;
 pub mod denormals;
 pub mod error;
 pub mod gaussian;
+mod halves;
 pub mod her;
 pub mod mlp;
 pub mod noise;
@@ -96,6 +97,7 @@ pub mod tensorboard;
 pub mod tensors;
 pub mod trainer;
 pub mod vec_env;
+pub mod warm_pool;
 
 pub use algorithm::{
     Agent, AgentState, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,

@@ -1,7 +1,7 @@
 //! Soft (Polyak) target updates: `θ' ← τ·θ + (1 − τ)·θ'`.
 
 use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
-use burn::tensor::Tensor;
+use burn::tensor::{Tensor, TensorData};
 
 /// Collects every float parameter of a module, in traversal order, without autodiff.
 struct Collect(Vec<Tensor<1>>);
@@ -28,16 +28,37 @@ impl ModuleMapper for Blend {
             .expect("online and target networks have the same parameters");
         let tau = self.tau;
         param.map(|target| {
-            let shape = target.shape();
-            let source = source.reshape(shape).to_device(&target.device());
-            if tau == 1.0 {
-                source
-            } else if tau == 0.0 {
-                target
-            } else {
-                target.mul_scalar(1.0 - tau) + source.mul_scalar(tau)
+            if tau == 0.0 {
+                return target;
             }
+            let device = target.device();
+            let source = source.reshape(target.shape()).to_device(&device);
+            if tau == 1.0 {
+                return source;
+            }
+            // One pass over the values, in place when `target` is the buffer's only owner
+            // (the callers move it in): the arithmetic of
+            // `target.mul_scalar(1 − τ) + source.mul_scalar(τ)`, without its three temporaries.
+            let mut blended = f32_data(target);
+            let source = f32_data(source);
+            let keep = 1.0 - tau;
+            let s = source.as_slice::<f32>().expect("f32_data holds f32");
+            let t = blended.as_mut_slice::<f32>().expect("f32_data holds f32");
+            for (t, &s) in t.iter_mut().zip(s) {
+                *t = *t * keep + s * tau;
+            }
+            Tensor::from_data(blended, &device)
         })
+    }
+}
+
+/// A tensor's values as f32 (the networks' element type; anything else is converted).
+fn f32_data<const D: usize>(tensor: Tensor<D>) -> TensorData {
+    let data = tensor.into_data();
+    if data.as_slice::<f32>().is_ok() {
+        data
+    } else {
+        data.convert::<f32>()
     }
 }
 
@@ -45,7 +66,8 @@ impl ModuleMapper for Blend {
 /// `θ' ← τ·θ + (1 − τ)·θ'` (SB3 `polyak_update`; the thesis's "Polyak coefficient 0.95" is
 /// `1 − τ`). `τ = 1` copies, `τ = 0` keeps. Parameters are matched in traversal order, so the two
 /// modules must have the same structure; `target` keeps its own device (usually the one without
-/// autodiff).
+/// autodiff). Pass `target` by move, not a clone, so that its buffers are blended where they
+/// lie.
 ///
 /// # Panics
 /// If the two modules have different numbers of parameters.
@@ -116,6 +138,31 @@ mod tests {
             let expected = 0.25 * f64::from(*o) + 0.75 * f64::from(*t);
             assert!((f64::from(*u) - expected).abs() < 1e-6, "{u} vs {expected}");
         }
+    }
+
+    /// The one-pass blend is the tensor formula `θ'·(1 − τ) + θ·τ`, bit for bit.
+    #[test]
+    fn blend_equals_the_tensor_formula_bit_for_bit() {
+        let (online, target) = pair();
+        let tau = 0.005f32;
+        let expected: Vec<u32> = online
+            .layers
+            .iter()
+            .zip(&target.layers)
+            .flat_map(|(o, t)| {
+                let w =
+                    t.weight.val().mul_scalar(1.0 - tau) + o.weight.val().inner().mul_scalar(tau);
+                let b = t.bias.as_ref().unwrap().val().mul_scalar(1.0 - tau)
+                    + o.bias.as_ref().unwrap().val().inner().mul_scalar(tau);
+                let mut v = to_vec(w);
+                v.extend(to_vec(b));
+                v
+            })
+            .map(f32::to_bits)
+            .collect();
+        let updated = polyak_update(&online, target, f64::from(tau));
+        let got: Vec<u32> = params(&updated).into_iter().map(f32::to_bits).collect();
+        assert_eq!(got, expected);
     }
 
     #[test]

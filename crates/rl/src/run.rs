@@ -109,7 +109,8 @@ pub fn set_threads(threads: usize) {
 /// The whole loop runs on a thread of rayon's global pool ([`set_threads`] sizes it), not on
 /// the caller's: each parallel section (the critic heads, the environments) is then split
 /// among the pool's own threads instead of handed to them and waited for, which made a
-/// one-thread TD3 update about 40 % slower (results/bench/train.md).
+/// one-thread TD3 update about 40 % slower (results/bench/train.md) — and the pool's other
+/// workers poll for work instead of sleeping ([`crate::warm_pool`]).
 ///
 /// # Errors
 /// [`TrainError`] (a non-finite loss names the time step), or a configuration message.
@@ -119,7 +120,9 @@ pub fn train(
     resume: bool,
     progress: bool,
 ) -> Result<TrainSummary, RunError> {
-    armgym_env::rayon::scope(|_| train_on_this_thread(resolved, run_dir, resume, progress))
+    crate::warm_pool::with_warm_workers(|| {
+        train_on_this_thread(resolved, run_dir, resume, progress)
+    })
 }
 
 /// [`train`] on the calling thread.

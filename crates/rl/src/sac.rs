@@ -379,7 +379,8 @@ impl OffPolicyAlgorithm for Sac {
 
         // Soft target update of the critics θ' ← τθ + (1 − τ)θ'.
         if step.is_multiple_of(c.target_update_interval) {
-            self.critic_target = polyak_update(&self.critic, self.critic_target.clone(), c.tau);
+            self.critic_target =
+                polyak_update(&self.critic, std::mem::take(&mut self.critic_target), c.tau);
         }
         self.times.polyak_s += clock.lap();
 

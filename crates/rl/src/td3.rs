@@ -5,19 +5,18 @@
 use std::path::Path;
 
 use burn::module::Module;
-use burn::optim::GradientsParams;
 use burn::tensor::Device;
 use serde::{Deserialize, Serialize};
 
 use crate::actor_critic::DeterministicNets;
 use crate::algorithm::{
-    check_batch, finite_loss, normal_matrix, require, rows_of, step_in_place, Agent, AgentState,
-    BatchTensors, Lap, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
+    check_batch, finite_loss, finite_value, normal_matrix, require, rows_of, step_in_place, Agent,
+    AgentState, BatchTensors, Lap, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
 };
 use crate::error::Result;
+use crate::halves;
 use crate::mlp::NetArch;
 use crate::noise::{explore, fill_uniform};
-use crate::polyak::polyak_update;
 use crate::replay::Batch;
 use crate::rng::{rng_from_seed, AgentRng};
 
@@ -286,7 +285,10 @@ impl OffPolicyAlgorithm for Td3 {
             &nets.inner,
         )
         .clamp(-c.target_noise_clip as f32, c.target_noise_clip as f32);
-        let next_actions = (nets.actor_target.forward(b.next_obs.clone()) + noise).clamp(-1.0, 1.0);
+        // (μ'(s') on the batch's two halves side by side: halves.rs.)
+        let actor_target = &nets.actor_target;
+        let next_mu = halves::map_rows(b.next_obs.clone(), |s| actor_target.forward(s));
+        let next_actions = (next_mu + noise).clamp(-1.0, 1.0);
         // Eq. 4.26, clipped double Q: y = r + γ (1 − d) min_i Q'_i(s', ã).
         let next_q = nets.critic_target.min_q(b.next_obs, next_actions);
         let y = (b.rewards + b.not_terminated * next_q.mul_scalar(c.gamma)).autodiff();
@@ -308,19 +310,23 @@ impl OffPolicyAlgorithm for Td3 {
         // Delayed policy update: actor loss −mean Q_1(s, μ(s)) (+ λ·mean μ(s)²), then targets.
         let mut actor_value = None;
         if step.is_multiple_of(c.policy_delay) {
-            let pi = nets.actor.forward(obs.clone());
-            let mut actor_loss = nets
-                .critic
-                .clone()
-                .no_grad()
-                .q1(obs, pi.clone())
-                .mean()
-                .neg();
-            if c.action_l2 > 0.0 {
-                actor_loss = actor_loss + pi.square().mean().mul_scalar(c.action_l2);
-            }
-            actor_value = Some(finite_loss(&actor_loss, "TD3", "actor", step)?);
-            let grads = GradientsParams::from_grads(actor_loss.backward(), &nets.actor);
+            // (As two half-batch terms, each divided by B, side by side: halves.rs.)
+            let critic = nets.critic.clone().no_grad();
+            let (value, grads) =
+                halves::loss_gradient(&nets.actor, obs, &nets.device, |actor, s, batch| {
+                    let pi = actor.forward(s.clone());
+                    let mut loss = critic.q1(s, pi.clone()).sum().div_scalar(batch).neg();
+                    if c.action_l2 > 0.0 {
+                        let per_action = batch * pi.dims()[1] as f32;
+                        loss = loss
+                            + pi.square()
+                                .sum()
+                                .div_scalar(per_action)
+                                .mul_scalar(c.action_l2);
+                    }
+                    loss
+                });
+            actor_value = Some(finite_value(value, "TD3", "actor", step)?);
             step_in_place(
                 &mut nets.actor_optim,
                 c.learning_rate,
@@ -329,8 +335,7 @@ impl OffPolicyAlgorithm for Td3 {
             );
             self.times.actor_s += clock.lap();
             // Soft target updates θ' ← τθ + (1 − τ)θ'.
-            nets.critic_target = polyak_update(&nets.critic, nets.critic_target.clone(), c.tau);
-            nets.actor_target = polyak_update(&nets.actor, nets.actor_target.clone(), c.tau);
+            nets.soft_update_targets(c.tau);
             self.times.polyak_s += clock.lap();
         }
 

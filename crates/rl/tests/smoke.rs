@@ -1,14 +1,17 @@
 //! CI smoke training (issue 5, item 9): `experiments/smoke_ur3_e1_td3.toml` — UR3, E1, TD3 with
-//! small networks ([64, 64]), the fast IK preset, 8 000 steps on 2 threads — must learn: on 100
+//! small networks ([64, 64]), the fast IK preset, 20 000 steps on 2 threads — must learn: on 100
 //! fresh targets its deterministic policy reaches at least `MIN_SUCCESS` of them, where uniformly
 //! random actions on the same targets reach at most `MAX_RANDOM_SUCCESS`.
 //!
-//! Measured on this project's 2-core machine (`armgym train experiments/smoke_ur3_e1_td3.toml`,
-//! then `armgym eval RUN --targets 100 --seed 2024`): the trained policy reached 0.63 of the
-//! targets, random actions 0.00 (and after only 4 000 steps the policy reached 0.12, with HER
-//! 0.04: learning on E1 takes off between 4 000 and 9 000 steps, as in the full runs). The
-//! thresholds leave room for another CPU's matmul kernels (different rounding, a different
-//! trajectory): half the measured success, and a random baseline that must stay near zero.
+//! Measured on this project's 2-core machine (`armgym train experiments/smoke_ur3_e1_td3.toml
+//! --set training.seed=S --out RUN`, then `armgym eval RUN --targets 100 --seed 2024`), training
+//! seeds 0–5: the trained policy reached 1.00, 1.00, 1.00, 1.00, 0.97, 1.00 of the targets in
+//! 22–25 s each; random actions 0.00. The experiment once stopped at 8 000 steps, where learning
+//! on E1 is still taking off: there the same six seeds reached 0.18, 0.34, 0.02, 0.70, 0.22,
+//! 0.35 (and 0.63, 0.68, 0.05, 0.00, 0.00, 0.69 with the previous arithmetic of the actor's
+//! step) — a test on the edge of the take-off, which any change of rounding could fail. The
+//! threshold leaves room for another CPU's matmul kernels (different rounding, a different
+//! trajectory), and the random baseline must stay near zero.
 
 use std::path::PathBuf;
 
@@ -21,8 +24,8 @@ use armgym_rl::{rng_from_seed, GoalObs, StepBuffers, VecEnv};
 /// Seed of the evaluation targets (not the training seed).
 const EVAL_SEED: u64 = 2024;
 const TARGETS: usize = 100;
-/// Trained policy's success on the 100 targets must reach this (measured 0.63).
-const MIN_SUCCESS: f64 = 0.3;
+/// Trained policy's success on the 100 targets must reach this (measured 0.97–1.00, six seeds).
+const MIN_SUCCESS: f64 = 0.8;
 /// Random actions' success on the same targets must stay at or below this (measured 0.00).
 const MAX_RANDOM_SUCCESS: f64 = 0.05;
 
