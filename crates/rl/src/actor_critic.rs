@@ -3,7 +3,6 @@
 
 use std::path::Path;
 
-use armgym_env::rayon;
 use burn::module::Module;
 use burn::optim::ModuleOptimizer;
 use burn::tensor::Device;
@@ -101,7 +100,7 @@ impl DeterministicNets {
     pub fn soft_update_targets(&mut self, tau: f64) {
         let critic_target = std::mem::take(&mut self.critic_target);
         let actor_target = std::mem::take(&mut self.actor_target);
-        (self.critic_target, self.actor_target) = rayon::join(
+        (self.critic_target, self.actor_target) = crate::warm_pool::join(
             || {
                 crate::denormals::flush_denormals();
                 polyak_update(&self.critic, critic_target, tau)

@@ -1,7 +1,6 @@
 //! The action-value networks: `n` independent `Q_i(s, a)` heads held in one module, each head
 //! with its own Adam optimizer so that the heads can be trained at the same time on two cores.
 
-use armgym_env::rayon::prelude::*;
 use burn::module::Module;
 use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Tensor};
@@ -10,6 +9,7 @@ use crate::algorithm::step_in_place;
 use crate::error::Result;
 use crate::mlp::{Mlp, NetArch};
 use crate::rng::AgentRng;
+use crate::warm_pool::for_each_mut;
 
 /// `n` critics `Q_i(s, a) = MLP_i([s, a])` (SB3 `ContinuousCritic`, `n_critics` heads).
 /// `Critic::default()` has no heads, a placeholder.
@@ -62,20 +62,18 @@ impl Critic {
 
     /// `min_i Q_i(s, a)` (`B × 1`): the clipped double-Q estimate, for inputs without gradients
     /// (the targets; see [`Critic::min_q_in_turn`] for the others). The heads are evaluated in
-    /// parallel on rayon's pool (in turn when it has one thread), each on a thread that flushes
-    /// subnormals to zero ([`crate::denormals`]); the result does not depend on the thread count.
+    /// parallel on rayon's pool ([`crate::warm_pool::for_each_mut`]; in turn when it has one
+    /// thread), each on a thread that flushes subnormals to zero ([`crate::denormals`]); the result does not depend on the thread count.
     pub fn min_q(&self, obs: Tensor<2>, actions: Tensor<2>) -> Tensor<2> {
         let input = Tensor::cat(vec![obs, actions], 1);
-        self.q_nets
-            .par_iter()
-            .map(|q| {
-                crate::denormals::flush_denormals();
-                q.forward(input.clone())
-            })
-            .collect::<Vec<_>>()
-            .into_iter()
-            .reduce(|a, b| a.min_pair(b))
-            .expect("at least one critic")
+        let mut heads: Vec<&Mlp> = self.q_nets.iter().collect();
+        for_each_mut(&mut heads, &|q: &mut &Mlp| {
+            crate::denormals::flush_denormals();
+            q.forward(input.clone())
+        })
+        .into_iter()
+        .reduce(|a, b| a.min_pair(b))
+        .expect("at least one critic")
     }
 
     /// `min_i Q_i(s, a)` evaluated head after head on the calling thread: for inputs that
@@ -117,24 +115,25 @@ impl Critic {
             "one optimizer per critic"
         );
         let input = Tensor::cat(vec![obs, actions], 1);
-        let losses = self
-            .q_nets
-            .par_iter_mut()
-            .zip(optimizers.par_iter_mut())
-            .map(|(q, optimizer)| -> Result<f32> {
-                // Whichever thread runs a head treats subnormals as training does (denormals.rs),
-                // so the numbers do not depend on where rayon puts it.
-                crate::denormals::flush_denormals();
-                let loss = (q.forward(input.clone()) - y.clone())
-                    .square()
-                    .mean()
-                    .mul_scalar(scale);
-                let value = check(&loss)?;
-                let grads = GradientsParams::from_grads(loss.backward(), &*q);
-                step_in_place(optimizer, learning_rate, q, grads);
-                Ok(value)
-            })
-            .collect::<Vec<_>>();
+        let mut heads: Vec<(&mut Mlp, &mut ModuleOptimizer)> =
+            self.q_nets.iter_mut().zip(optimizers.iter_mut()).collect();
+        let losses = for_each_mut(&mut heads, &|(q, optimizer): &mut (
+            &mut Mlp,
+            &mut ModuleOptimizer,
+        )|
+         -> Result<f32> {
+            // Whichever thread runs a head treats subnormals as training does (denormals.rs),
+            // so the numbers do not depend on where rayon puts it.
+            crate::denormals::flush_denormals();
+            let loss = (q.forward(input.clone()) - y.clone())
+                .square()
+                .mean()
+                .mul_scalar(scale);
+            let value = check(&loss)?;
+            let grads = GradientsParams::from_grads(loss.backward(), &**q);
+            step_in_place(optimizer, learning_rate, *q, grads);
+            Ok(value)
+        });
         losses.into_iter().sum()
     }
 }

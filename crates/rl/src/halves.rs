@@ -6,12 +6,12 @@
 //! gradients. [`loss_gradient`] builds each term's autodiff graph on its own copy of the
 //! module's parameters (fresh leaves, the same `ParamId`s and data: `Module::fork`), so that
 //! the two graphs never merge and their backward passes run side by side on rayon's pool
+//! ([`crate::warm_pool::join`])
 //! (one after the other when it has one thread). The halves are fixed — rows `[0, ⌈B/2⌉)` and
 //! `[⌈B/2⌉, B)` — and the gradients are summed first half + second half, so the numbers never
 //! depend on the thread count; they differ from a one-graph computation only in the order of
 //! the batch sums (a few ulps).
 
-use armgym_env::rayon;
 use burn::module::{Module, ModuleVisitor, Param};
 use burn::optim::GradientsParams;
 use burn::tensor::{Device, Tensor};
@@ -37,7 +37,7 @@ where
         return f(x);
     }
     let [first, second] = split_rows(x);
-    let (a, b) = rayon::join(
+    let (a, b) = crate::warm_pool::join(
         || {
             crate::denormals::flush_denormals();
             f(first)
@@ -83,7 +83,8 @@ where
         return run(x);
     }
     let [first, second] = split_rows(x);
-    let ((value_a, mut grads_a), (value_b, grads_b)) = rayon::join(|| run(first), || run(second));
+    let ((value_a, mut grads_a), (value_b, grads_b)) =
+        crate::warm_pool::join(|| run(first), || run(second));
     let mut sum = SumGradients {
         into: &mut grads_a,
         other: grads_b,
@@ -146,7 +147,7 @@ mod tests {
         let whole_grads = GradientsParams::from_grads(whole.backward(), &net);
 
         let halves = |threads: usize| {
-            let pool = rayon::ThreadPoolBuilder::new()
+            let pool = armgym_env::rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
                 .build()
                 .unwrap();

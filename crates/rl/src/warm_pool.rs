@@ -52,9 +52,136 @@ pub fn with_warm_workers<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     })
 }
 
+/// Sets the flag when dropped: `b`'s end is signalled even if `b` panics.
+struct SetOnDrop<'a>(&'a AtomicBool);
+
+impl Drop for SetOnDrop<'_> {
+    fn drop(&mut self) {
+        self.0.store(true, Ordering::Release);
+    }
+}
+
+/// `rayon::join(a, b)`, except that when another worker has taken `b`, the caller, once done
+/// with `a`, waits for `b` by spinning instead of in rayon's wait, which puts the thread to
+/// sleep after some 60 µs of polling — and a sleeping vCPU here takes 0.1–0.3 ms to wake
+/// (see the module's documentation). When nobody has taken `b` by the time `a` is done, the
+/// caller runs it itself, as `rayon::join` does. Use it for two halves of about equal work.
+pub fn join<A, B, RA, RB>(a: A, b: B) -> (RA, RB)
+where
+    A: FnOnce() -> RA + Send,
+    B: FnOnce() -> RB + Send,
+    RA: Send,
+    RB: Send,
+{
+    let (started, done) = (AtomicBool::new(false), AtomicBool::new(false));
+    rayon::join(
+        || {
+            let result = a();
+            // Spin only for a `b` already running elsewhere: one not yet started is still in
+            // this thread's queue and runs here after `a` returns.
+            if started.load(Ordering::Acquire) {
+                while !done.load(Ordering::Acquire) {
+                    std::hint::spin_loop();
+                }
+            }
+            result
+        },
+        || {
+            started.store(true, Ordering::Release);
+            let _done = SetOnDrop(&done);
+            b()
+        },
+    )
+}
+
+/// `f` applied to every element of `items` on rayon's pool, split in halves recursively with
+/// [`join`]; each element's result does not depend on the split.
+pub fn for_each_mut<T, R, F>(items: &mut [T], f: &F) -> Vec<R>
+where
+    T: Send,
+    R: Send,
+    F: Fn(&mut T) -> R + Sync,
+{
+    match items.len() {
+        0 => Vec::new(),
+        1 => vec![f(&mut items[0])],
+        n => {
+            let (first, second) = items.split_at_mut(n / 2);
+            let (mut a, b) = join(|| for_each_mut(first, f), || for_each_mut(second, f));
+            a.extend(b);
+            a
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `join` gives both results, on a one-thread pool (the caller runs `b` itself) and on two.
+    #[test]
+    fn join_gives_both_results_on_any_pool() {
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let sums = pool.install(|| {
+                with_warm_workers(|| {
+                    (0..300u64)
+                        .map(|i| {
+                            let (a, b) = join(|| (0..i).sum::<u64>(), || (0..2 * i).sum::<u64>());
+                            a + b
+                        })
+                        .sum::<u64>()
+                })
+            });
+            let expected: u64 = (0..300u64)
+                .map(|i| (0..i).sum::<u64>() + (0..2 * i).sum::<u64>())
+                .sum();
+            assert_eq!(sums, expected, "{threads} threads");
+        }
+    }
+
+    /// A panic in `b` reaches the caller (the spinning caller is released).
+    #[test]
+    fn a_panic_in_b_reaches_the_caller() {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            pool.install(|| {
+                with_warm_workers(|| {
+                    join(
+                        || std::thread::sleep(std::time::Duration::from_millis(20)),
+                        || panic!("in b"),
+                    )
+                })
+            })
+        }));
+        assert!(result.is_err());
+    }
+
+    /// `for_each_mut` visits every element once, results in order.
+    #[test]
+    fn for_each_mut_visits_every_element_in_order() {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        for n in 0..7 {
+            let mut items: Vec<u32> = (0..n).collect();
+            let out = pool.install(|| {
+                for_each_mut(&mut items, &|x: &mut u32| {
+                    *x += 10;
+                    *x * 2
+                })
+            });
+            assert_eq!(items, (10..10 + n).collect::<Vec<_>>());
+            assert_eq!(out, (10..10 + n).map(|x| x * 2).collect::<Vec<_>>());
+        }
+    }
 
     /// The closure's parallel sections still run (and finish), the result comes back, and the
     /// scope ends: the pollers stop.
