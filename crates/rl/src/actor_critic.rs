@@ -4,13 +4,14 @@
 use std::path::Path;
 
 use burn::module::Module;
-use burn::optim::ModuleOptimizer;
-use burn::tensor::Device;
+use burn::optim::{GradientsParams, ModuleOptimizer};
+use burn::tensor::{Device, Tensor};
 
 use crate::actor::Actor;
 use crate::adam::FusedAdam;
 use crate::critic::Critic;
 use crate::error::Result;
+use crate::halves;
 use crate::mlp::NetArch;
 use crate::polyak::polyak_update;
 use crate::record::{load_module, load_optimizer, save_module, save_optimizer};
@@ -93,6 +94,28 @@ impl DeterministicNets {
         self.critic = critic.fork(&self.device);
         self.actor_target = self.actor.valid();
         self.critic_target = self.critic.valid();
+    }
+
+    /// The deterministic policy gradient's actor loss `−mean Q_1(s, μ(s)) (+ λ·mean μ(s)²)`
+    /// (DDPG and TD3, SB3's `actor_loss`) for the batch's observations `obs` (on the autodiff
+    /// device), its value and its gradient with respect to the actor, the critic held constant.
+    /// Computed as two half-batch terms side by side, each batch mean a sum divided by the
+    /// whole batch size ([`halves::loss_gradient`]). `action_l2` is λ; 0 leaves the term out.
+    pub fn actor_loss_gradient(&self, obs: Tensor<2>, action_l2: f64) -> (f32, GradientsParams) {
+        let critic = self.critic.clone().no_grad();
+        halves::loss_gradient(&self.actor, obs, &self.device, |actor, s, batch| {
+            let pi = actor.forward(s.clone());
+            let mut loss = critic.q1(s, pi.clone()).sum().div_scalar(batch).neg();
+            if action_l2 > 0.0 {
+                let per_action = batch * pi.dims()[1] as f32;
+                loss = loss
+                    + pi.square()
+                        .sum()
+                        .div_scalar(per_action)
+                        .mul_scalar(action_l2);
+            }
+            loss
+        })
     }
 
     /// The soft target updates `θ' ← τθ + (1 − τ)θ'` of critics and actor, side by side on

@@ -5,7 +5,6 @@
 
 use std::path::Path;
 
-use burn::module::Module;
 use burn::tensor::Device;
 use serde::{Deserialize, Serialize};
 
@@ -260,22 +259,8 @@ impl OffPolicyAlgorithm for Ddpg {
         self.times.critic_s += clock.lap();
 
         // Deterministic policy gradient: actor loss −mean Q_1(s, μ(s)) (+ λ·mean μ(s)²).
-        // (As two half-batch terms, each divided by B, side by side: halves.rs.)
-        let critic = nets.critic.clone().no_grad();
-        let (value, grads) =
-            halves::loss_gradient(&nets.actor, obs, &nets.device, |actor, s, batch| {
-                let pi = actor.forward(s.clone());
-                let mut loss = critic.q1(s, pi.clone()).sum().div_scalar(batch).neg();
-                if c.action_l2 > 0.0 {
-                    let per_action = batch * pi.dims()[1] as f32;
-                    loss = loss
-                        + pi.square()
-                            .sum()
-                            .div_scalar(per_action)
-                            .mul_scalar(c.action_l2);
-                }
-                loss
-            });
+        // (As two half-batch terms side by side: DeterministicNets::actor_loss_gradient.)
+        let (value, grads) = nets.actor_loss_gradient(obs, c.action_l2);
         let actor_value = finite_value(value, "DDPG", "actor", step)?;
         step_in_place(
             &mut nets.actor_optim,

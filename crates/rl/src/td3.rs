@@ -4,7 +4,6 @@
 
 use std::path::Path;
 
-use burn::module::Module;
 use burn::tensor::Device;
 use serde::{Deserialize, Serialize};
 
@@ -310,22 +309,8 @@ impl OffPolicyAlgorithm for Td3 {
         // Delayed policy update: actor loss −mean Q_1(s, μ(s)) (+ λ·mean μ(s)²), then targets.
         let mut actor_value = None;
         if step.is_multiple_of(c.policy_delay) {
-            // (As two half-batch terms, each divided by B, side by side: halves.rs.)
-            let critic = nets.critic.clone().no_grad();
-            let (value, grads) =
-                halves::loss_gradient(&nets.actor, obs, &nets.device, |actor, s, batch| {
-                    let pi = actor.forward(s.clone());
-                    let mut loss = critic.q1(s, pi.clone()).sum().div_scalar(batch).neg();
-                    if c.action_l2 > 0.0 {
-                        let per_action = batch * pi.dims()[1] as f32;
-                        loss = loss
-                            + pi.square()
-                                .sum()
-                                .div_scalar(per_action)
-                                .mul_scalar(c.action_l2);
-                    }
-                    loss
-                });
+            // (As two half-batch terms side by side: DeterministicNets::actor_loss_gradient.)
+            let (value, grads) = nets.actor_loss_gradient(obs, c.action_l2);
             actor_value = Some(finite_value(value, "TD3", "actor", step)?);
             step_in_place(
                 &mut nets.actor_optim,
