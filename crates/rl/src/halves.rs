@@ -6,8 +6,7 @@
 //! gradients. [`loss_gradient`] builds each term's autodiff graph on its own copy of the
 //! module's parameters (fresh leaves, the same `ParamId`s and data: `Module::fork`), so that
 //! the two graphs never merge and their backward passes run side by side on rayon's pool
-//! ([`crate::warm_pool::join`])
-//! (one after the other when it has one thread). The halves are fixed — rows `[0, ⌈B/2⌉)` and
+//! ([`crate::warm_pool::join`]; one after the other when the pool has one thread). The halves are fixed — rows `[0, ⌈B/2⌉)` and
 //! `[⌈B/2⌉, B)` — and the gradients are summed first half + second half, so the numbers never
 //! depend on the thread count; they differ from a one-graph computation only in the order of
 //! the batch sums (a few ulps).

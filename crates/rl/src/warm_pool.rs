@@ -65,7 +65,8 @@ impl Drop for SetOnDrop<'_> {
 /// with `a`, waits for `b` by spinning instead of in rayon's wait, which puts the thread to
 /// sleep after some 60 µs of polling — and a sleeping vCPU here takes 0.1–0.3 ms to wake
 /// (see the module's documentation). When nobody has taken `b` by the time `a` is done, the
-/// caller runs it itself, as `rayon::join` does. Use it for two halves of about equal work.
+/// caller runs it itself, as `rayon::join` does. Use it for two halves of about equal work
+/// that do not themselves wait on rayon (a spinning caller runs no other job meanwhile).
 pub fn join<A, B, RA, RB>(a: A, b: B) -> (RA, RB)
 where
     A: FnOnce() -> RA + Send,
