@@ -38,8 +38,8 @@ impl FusedAdam {
 }
 
 /// A tensor's values as an owned, contiguous `f32` buffer (no copy when the tensor was the
-/// buffer's only owner).
-fn values<const D: usize>(tensor: Tensor<D>) -> TensorData {
+/// buffer's only owner; elements of another type are converted). Also the Polyak blend's.
+pub(crate) fn values<const D: usize>(tensor: Tensor<D>) -> TensorData {
     let data = tensor.into_data();
     if data.as_slice::<f32>().is_ok() {
         data

@@ -1,7 +1,7 @@
 //! Soft (Polyak) target updates: `θ' ← τ·θ + (1 − τ)·θ'`.
 
 use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
-use burn::tensor::{Tensor, TensorData};
+use burn::tensor::Tensor;
 
 /// Collects every float parameter of a module, in traversal order, without autodiff.
 struct Collect(Vec<Tensor<1>>);
@@ -39,26 +39,16 @@ impl ModuleMapper for Blend {
             // One pass over the values, in place when `target` is the buffer's only owner
             // (the callers move it in): the arithmetic of
             // `target.mul_scalar(1 − τ) + source.mul_scalar(τ)`, without its three temporaries.
-            let mut blended = f32_data(target);
-            let source = f32_data(source);
+            let mut blended = crate::adam::values(target);
+            let source = crate::adam::values(source);
             let keep = 1.0 - tau;
-            let s = source.as_slice::<f32>().expect("f32_data holds f32");
-            let t = blended.as_mut_slice::<f32>().expect("f32_data holds f32");
+            let s = source.as_slice::<f32>().expect("values() holds f32");
+            let t = blended.as_mut_slice::<f32>().expect("values() holds f32");
             for (t, &s) in t.iter_mut().zip(s) {
                 *t = *t * keep + s * tau;
             }
             Tensor::from_data(blended, &device)
         })
-    }
-}
-
-/// A tensor's values as f32 (the networks' element type; anything else is converted).
-fn f32_data<const D: usize>(tensor: Tensor<D>) -> TensorData {
-    let data = tensor.into_data();
-    if data.as_slice::<f32>().is_ok() {
-        data
-    } else {
-        data.convert::<f32>()
     }
 }
 
