@@ -13,6 +13,8 @@
 //! terminate_on_success = true   # false: success is reported but the episode goes on (Fetch)
 //! profile = "quintic"           # per-step joint profile: "quintic" (training runs) | "trapezoidal" (HEAD)
 //! step_duration = 0.1           # (s) of one step's joint motion
+//! velocity = "final"            # velocity observation: "final" (J_P·θ̇ when the rest-to-rest
+//!                               # motion ends: zero, the thesis's code) | "mean" (Δp / step_duration)
 //! swept_samples = 0             # beyond the thesis: also check collisions at this many
 //!                               # intermediate samples of each step's joint motion
 //! normalize_observations = false  # positions and goals to [-1, 1] over the Search box
@@ -66,6 +68,25 @@ pub enum JointProfile {
     Quintic,
     /// Trapezoidal (LSPB) with cruise speed 1.5·Δ/T: the thesis's code at HEAD.
     Trapezoidal,
+}
+
+/// Which end-effector velocity the observation carries (its entries `3..6`).
+///
+/// The thesis's code reads `J_P(θ)·θ̇` from PyBullet's joint velocities after the step's
+/// position-controlled motion along a quintic that ends at rest (its last 1 ms sample moves
+/// about 0.3 % of the step), so what its agents saw was close to zero; a kinematic model has
+/// no controller residual and gives exactly zero.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum VelocityObservation {
+    /// `J_P·θ̇` at the end of the step: both profiles end at rest, so always zero (the
+    /// thesis's code, read kinematically). The default.
+    #[default]
+    Final,
+    /// The mean of `J_P·θ̇` over the step, exactly `Δp / step_duration` for any profile (zero
+    /// after a step that did not move): the last displacement, which the thesis's agents did
+    /// not see.
+    Mean,
 }
 
 /// Named IK settings.
@@ -185,9 +206,11 @@ pub struct EnvConfig {
     pub ik: IkConfig,
     /// Per-step joint profile (quintic).
     pub profile: JointProfile,
-    /// Duration of one step's joint motion (s) (0.1); the velocity observation is the mean
-    /// over it.
+    /// Duration of one step's joint motion (s) (0.1); the `mean` velocity observation is
+    /// taken over it.
     pub step_duration: f64,
+    /// The velocity observation (`final`: zero, as the thesis's agents saw it).
+    pub velocity: VelocityObservation,
     /// Intermediate samples of each step's joint motion checked for collisions besides its
     /// end (0: off, the thesis). Samples lie at equal times strictly inside the step.
     pub swept_samples: usize,
@@ -211,6 +234,7 @@ impl Default for EnvConfig {
             ik: IkConfig::default(),
             profile: JointProfile::Quintic,
             step_duration: 0.1,
+            velocity: VelocityObservation::Final,
             swept_samples: 0,
             normalize_observations: false,
             sphere_mode: SphereMode::Aabb,

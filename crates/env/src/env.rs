@@ -1,6 +1,7 @@
 //! One environment: its state, the step and the reset (THESIS_CODE.md §1.3–§1.5), and
 //! [`Env`], a single copy with an explicit reset (no autoreset) for debugging and rollouts.
 
+use crate::config::VelocityObservation;
 use crate::spec::EnvSpec;
 use crate::{EnvError, ACTION_LEN, OBS_LEN};
 use armgym_collision::{
@@ -246,7 +247,10 @@ impl EnvState {
             self.p = fk(spec.robot(), &self.q)
                 .map(|f| f.translation.vector)
                 .unwrap_or(p0);
-            self.v = (self.p - p0) / cfg.step_duration;
+            self.v = match cfg.velocity {
+                VelocityObservation::Mean => (self.p - p0) / cfg.step_duration,
+                VelocityObservation::Final => Vector3::zeros(),
+            };
         }
         self.steps += 1;
         let distance = (self.p - self.goal).norm();

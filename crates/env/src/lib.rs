@@ -18,7 +18,7 @@
 //! | range | key | content |
 //! |---|---|---|
 //! | `0..3` | `observation` | end-effector position p (m) |
-//! | `3..6` | `observation` | its mean linear velocity over the step, Δp / step_duration (m/s) |
+//! | `3..6` | `observation` | its linear velocity (m/s): zero by default, see below |
 //! | `6..9` | `achieved_goal` | p |
 //! | `9..12` | `desired_goal` | the target |
 //!
@@ -28,10 +28,13 @@
 //! velocities divided by `step_size / step_duration`.
 //!
 //! The velocity: the thesis reads `J_P(θ)·θ̇` from PyBullet's joint velocities after its
-//! 0.1 s position-controlled motion, a residual of the controller that a kinematic model does
-//! not have (the commanded rest-to-rest profile ends at zero velocity). The mean of `J_P·θ̇`
-//! over the step is exactly `Δp / T` for any profile, which is what is given here; it is zero
-//! after a step that did not move.
+//! 0.1 s position-controlled motion along a quintic that ends at rest, a small residual of the
+//! controller (the last 1 ms sample of the profile moves about 0.3 % of the step). A kinematic
+//! model has no residual: with `velocity = "final"` (the default) these entries are zero, as
+//! near as can be to what the thesis's agents saw. `velocity = "mean"` gives the mean of
+//! `J_P·θ̇` over the step instead, exactly `Δp / T` for any profile (zero after a step that did
+//! not move), which hands the agent its last displacement. Measured: TD3 on UR3 E1 reaches the
+//! 0.98 criterion in fewer steps with `final` (results/README.md).
 //!
 //! - [`Task`]: home, Search and Target boxes, obstacle, from the robot file's `[tasks.NAME]`.
 //! - [`EnvConfig`]: the `[environment]` settings; [`Experiment`] reads an experiment file.
@@ -50,7 +53,7 @@ mod spec;
 pub mod task;
 mod vec_env;
 
-pub use config::{EnvConfig, IkConfig, IkPreset, JointProfile, RewardKind};
+pub use config::{EnvConfig, IkConfig, IkPreset, JointProfile, RewardKind, VelocityObservation};
 pub use env::{env_rng, EndReason, Env, Step, StepInfo};
 pub use error::EnvError;
 pub use experiment::Experiment;
@@ -68,7 +71,7 @@ pub const OBS_LEN: usize = 12;
 pub const ACTION_LEN: usize = 3;
 /// Values per goal (achieved or desired).
 pub const GOAL_LEN: usize = 3;
-/// The `observation` entry of a row: position and mean velocity.
+/// The `observation` entry of a row: position and velocity.
 pub const OBSERVATION: std::ops::Range<usize> = 0..6;
 /// The `achieved_goal` entry of a row.
 pub const ACHIEVED_GOAL: std::ops::Range<usize> = 6..9;

@@ -228,7 +228,7 @@ impl EnvSpec {
         v.component_div(&self.pos_scale) + self.pos_offset
     }
 
-    /// Writes the observation of state (position `p`, mean velocity `v`, target `goal`) into
+    /// Writes the observation of state (position `p`, velocity `v`, target `goal`) into
     /// `out` ([`OBS_LEN`] values): `[p, v, p, goal]`, scaled if the environment normalises.
     #[inline]
     pub fn encode(&self, p: &Vector3<f64>, v: &Vector3<f64>, goal: &Vector3<f64>, out: &mut [f32]) {

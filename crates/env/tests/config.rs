@@ -6,6 +6,7 @@ mod common;
 use armgym_collision::SphereMode;
 use armgym_env::{
     experiment::AGENT_SECTIONS, EnvConfig, EnvSpec, Experiment, IkPreset, JointProfile, RewardKind,
+    VelocityObservation,
 };
 use common::{robot_file, spec, temp_dir};
 use std::path::Path;
@@ -25,6 +26,7 @@ fn defaults_are_the_thesis_code() {
     assert_eq!(c.swept_samples, 0);
     assert!(!c.normalize_observations);
     assert_eq!(c.sphere_mode, SphereMode::Aabb);
+    assert_eq!(c.velocity, VelocityObservation::Final);
     let o = c.ik.options();
     assert_eq!(o.ik.method, armgym_kinematics::IkMethod::LevenbergMarquardt);
     assert_eq!(o.ik.waypoints, 5);
@@ -53,12 +55,13 @@ fn defaults_are_the_thesis_code() {
 fn toml_keys_override_and_unknown_keys_are_errors() {
     let text = "task = \"e2\"\nstep_size = 0.01\nreward = \"e1\"\nprofile = \"trapezoidal\"\n\
                 swept_samples = 4\nsphere_mode = \"ball\"\nterminate_on_success = false\n\
-                [ik]\npreset = \"fast\"\nmax_iterations = 50\n";
+                velocity = \"mean\"\n[ik]\npreset = \"fast\"\nmax_iterations = 50\n";
     let c = EnvConfig::parse(text, Path::new("x.toml")).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(c.step_size, 0.01);
     assert_eq!(c.reward, Some(RewardKind::E1));
     assert_eq!(c.profile, JointProfile::Trapezoidal);
     assert_eq!(c.sphere_mode, SphereMode::Ball);
+    assert_eq!(c.velocity, VelocityObservation::Mean);
     let o = c.ik.options();
     assert_eq!(
         (o.ik.waypoints, o.ik.max_iterations, o.ik.tolerance),
@@ -77,6 +80,7 @@ fn toml_keys_override_and_unknown_keys_are_errors() {
         ("[ik]\nwaypionts = 2", &["x.toml", "waypionts"]),
         ("step_size = -0.04", &["x.toml", "step_size", "> 0"]),
         ("max_steps = 0", &["x.toml", "max_steps"]),
+        ("velocity = \"average\"", &["x.toml", "average", "final", "mean"]),
         ("[ik]\nwaypoints = 0", &["x.toml", "ik.waypoints"]),
         ("swept_samples = 100000", &["x.toml", "swept_samples"]),
     ] {

@@ -1,11 +1,14 @@
 //! One environment's step: the reward formulas, every end reason from a constructed case,
-//! the observation (FK of the new joints, mean velocity), the held orientation, normalisation.
+//! the observation (FK of the new joints, final or mean velocity), the held orientation,
+//! normalisation.
 
 mod common;
 
 use armgym_collision::Obstacle;
 use armgym_env::policy::{proportional, random_actions};
-use armgym_env::{EndReason, Env, EnvConfig, EnvSpec, JointProfile, RewardKind, OBS_LEN};
+use armgym_env::{
+    EndReason, Env, EnvConfig, EnvSpec, JointProfile, RewardKind, VelocityObservation, OBS_LEN,
+};
 use armgym_kinematics::fk;
 use common::{custom, spec};
 use nalgebra::Vector3;
@@ -333,7 +336,13 @@ fn solver_failures_truncate_with_their_reason() {
 
 #[test]
 fn observations_come_from_fk_of_the_new_joints() {
-    let s = spec("irb120", EnvConfig::default());
+    let s = spec(
+        "irb120",
+        EnvConfig {
+            velocity: VelocityObservation::Mean,
+            ..EnvConfig::default()
+        },
+    );
     let mut env = Env::new(s.clone(), 3, 0);
     let rot = *s.home_rotation();
     let mut rng = StdRng::seed_from_u64(9);
@@ -362,6 +371,48 @@ fn observations_come_from_fk_of_the_new_joints() {
             env.reset();
         }
     }
+}
+
+#[test]
+fn final_velocity_is_zero_and_changes_nothing_else() {
+    // The rest-to-rest motion ends at rest: `velocity = "final"` (the default) observes zero
+    // velocity, and
+    // the episode (joints, rewards, infos, every other observation entry) is the mean mode's.
+    let mean = spec(
+        "ur3",
+        EnvConfig {
+            velocity: VelocityObservation::Mean,
+            ..EnvConfig::default()
+        },
+    );
+    let fin = spec("ur3", EnvConfig::default());
+    let mut a_env = Env::new(mean, 5, 2);
+    let mut b_env = Env::new(fin, 5, 2);
+    let mut rng = StdRng::seed_from_u64(11);
+    let mut a = [0.0f32; 3];
+    let mut moving = 0;
+    for _ in 0..300 {
+        random_actions(&mut rng, &mut a);
+        let x = a_env.step(a);
+        let y = b_env.step(a);
+        assert_eq!(x.reward, y.reward);
+        assert_eq!(x.info, y.info);
+        assert_eq!(a_env.joints(), b_env.joints());
+        assert_eq!(x.obs[..3], y.obs[..3]);
+        assert_eq!(x.obs[6..], y.obs[6..]);
+        assert_eq!(y.obs[3..6], [0.0; 3]);
+        if x.obs[3..6].iter().any(|v| v.abs() > 0.01) {
+            moving += 1;
+        }
+        if x.terminated || x.truncated {
+            a_env.reset();
+            b_env.reset();
+        }
+    }
+    assert!(
+        moving > 100,
+        "the mean mode saw motion in only {moving} steps"
+    );
 }
 
 #[test]
