@@ -1,12 +1,14 @@
-//! `armgym eval RUN_DIR [--targets 100] [--seed S] [--deterministic]`: the thesis's prediction
-//! test (THESIS_CODE.md §2.3) on a trained run's newest checkpoint: `targets` fresh targets, one
-//! episode each, acting as the thesis's scripts did (SB3's `predict` default: SAC samples from
-//! its policy, DDPG and TD3 act deterministically; `--deterministic` makes SAC give its mean
-//! action too); success rate = successes / targets; mean
+//! `armgym eval RUN_DIR [--targets 100] [--seed S] [--deterministic] [--actor target]`: the
+//! thesis's prediction test (THESIS_CODE.md §2.3) on a trained run's newest checkpoint:
+//! `targets` fresh targets, one episode each, acting as the thesis's scripts did (SB3's
+//! `predict` default: SAC samples from its policy, DDPG and TD3 act deterministically;
+//! `--deterministic` makes SAC give its mean action too; `--actor target` lets DDPG's or TD3's
+//! Polyak-averaged target actor act instead of the trained one); success rate = successes / targets; mean
 //! reward, episode length and absolute position error summed over the *successful* episodes
 //! and divided by the number of targets (the thesis's way), and also divided by the number
 //! of successes (`*_per_success`). JSON on stdout, then a Markdown table row.
 
+use crate::train_cmd::ActorArg;
 use armgym_rl::reach::ReachVecEnv;
 use armgym_rl::trainer::{evaluate, EvalActions};
 use std::io::Write;
@@ -27,6 +29,10 @@ pub struct EvalArgs {
     /// `predict` and the thesis's prediction scripts: SAC samples.
     #[arg(long)]
     pub deterministic: bool,
+    /// Which actor acts: `online` (the trained actor, as the thesis) or `target` (DDPG/TD3's
+    /// Polyak-averaged target actor).
+    #[arg(long, value_enum, default_value_t = ActorArg::Online)]
+    pub actor: ActorArg,
 }
 
 /// Runs the command.
@@ -34,7 +40,7 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     if args.targets == 0 {
         return Err(crate::error::InputError("--targets must be at least 1".into()).into());
     }
-    let (resolved, mut agent) = crate::train_cmd::load(&args.run_dir)?;
+    let (resolved, mut agent) = crate::train_cmd::load(&args.run_dir, args.actor)?;
     armgym_rl::run::set_threads(resolved.run.training.threads);
     let spec = armgym_rl::run::env_spec(&resolved).map_err(crate::error::InputError)?;
     let mut env = ReachVecEnv::new(spec, args.targets, args.seed);
@@ -63,6 +69,7 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         "targets": args.targets,
         "seed": args.seed,
         "actions": if args.deterministic { "deterministic" } else { "predict" },
+        "actor": armgym_rl::ActorWeights::from(args.actor).name(),
         "successes": ok.len(),
         "success_rate": k / n,
         "mean_reward": rew / n,
@@ -77,9 +84,14 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     writeln!(out, "{}", serde_json::to_string_pretty(&json)?)?;
     writeln!(
         out,
-        "| {} | {} | {:.2} | {:.3} | {:.2} | {:.4} |",
+        "| {} | {}{} | {:.2} | {:.3} | {:.2} | {:.4} |",
         args.run_dir.display(),
         agent.name(),
+        if args.actor == ActorArg::Target {
+            " (target actor)"
+        } else {
+            ""
+        },
         k / n,
         rew / n,
         len / n,

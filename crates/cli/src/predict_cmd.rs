@@ -1,4 +1,5 @@
-//! `armgym predict RUN_DIR [--target x,y,z|random] [--out DIR] [--seed S] [--deterministic]`: one episode of a
+//! `armgym predict RUN_DIR [--target x,y,z|random] [--out DIR] [--seed S] [--deterministic]
+//! [--actor target]`: one episode of a
 //! trained run's policy towards one target, the end-effector path, and its smoothing by a cubic
 //! B-spline as in the thesis's static-target test (THESIS_CODE.md §2.4, §7.5).
 //!
@@ -7,7 +8,7 @@
 //!   thesis's scripts did, through SB3's `predict` with its default `deterministic=False`
 //!   ([`armgym_rl::Agent::act_predict`]: a SAC policy samples, without exploration noise), or
 //!   with `--deterministic` the policy's mean action. DDPG and TD3 are deterministic either
-//!   way.
+//!   way; `--actor target` makes their target actor act, as in `armgym eval`.
 //! * Target: `--target x,y,z` (m); `--target random`, the first target of
 //!   `armgym eval --seed S` (environment 0 of a batch seeded with S); without it, the thesis's
 //!   static target, Target-box centre + (size_x/4, −size_y/4, 0). A target outside the task's
@@ -67,6 +68,10 @@ pub struct PredictArgs {
     /// (SAC samples its policy); DDPG and TD3 are deterministic either way.
     #[arg(long)]
     pub deterministic: bool,
+    /// Which actor acts: `online` (the trained actor, as the thesis) or `target` (DDPG/TD3's
+    /// Polyak-averaged target actor).
+    #[arg(long, value_enum, default_value_t = crate::train_cmd::ActorArg::Online)]
+    pub actor: crate::train_cmd::ActorArg,
 }
 
 /// Which target the user asked for.
@@ -369,7 +374,7 @@ pub fn run(args: &PredictArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         ))
         .into());
     }
-    let (resolved, mut agent) = crate::train_cmd::load(&args.run_dir)?;
+    let (resolved, mut agent) = crate::train_cmd::load(&args.run_dir, args.actor)?;
     armgym_rl::run::set_threads(resolved.run.training.threads);
     let spec = armgym_rl::run::env_spec(&resolved).map_err(InputError)?;
     if agent.obs_dim() != OBS_LEN {
@@ -453,6 +458,7 @@ pub fn run(args: &PredictArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let json = serde_json::json!({
         "run_dir": args.run_dir.display().to_string(),
         "algorithm": agent.name(),
+        "actor": armgym_rl::ActorWeights::from(args.actor).name(),
         "robot": spec.robot().name(),
         "task": task.name,
         "actions": if args.deterministic { "deterministic" } else { "predict" },

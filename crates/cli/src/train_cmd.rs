@@ -121,9 +121,29 @@ pub fn run(args: &TrainArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Reads `RUN_DIR` for the other commands.
+/// `--actor`: which of a trained agent's actors acts.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ActorArg {
+    /// The trained actor, as SB3's `predict` and the thesis's prediction tests.
+    #[default]
+    Online,
+    /// DDPG/TD3's target actor: the Polyak average of the trained actor's recent weights.
+    Target,
+}
+
+impl From<ActorArg> for armgym_rl::ActorWeights {
+    fn from(a: ActorArg) -> Self {
+        match a {
+            ActorArg::Online => armgym_rl::ActorWeights::Online,
+            ActorArg::Target => armgym_rl::ActorWeights::Target,
+        }
+    }
+}
+
+/// Reads `RUN_DIR` for the other commands, with the chosen actor acting.
 pub fn load(
     run_dir: &Path,
+    actor: ActorArg,
 ) -> anyhow::Result<(run::Resolved, Box<dyn armgym_rl::OffPolicyAlgorithm>)> {
-    run::load_run(run_dir).map_err(run_error)
+    run::load_run(run_dir, actor.into()).map_err(run_error)
 }

@@ -330,15 +330,17 @@ fn train_writes_curves_and_plot_redraws_them() {
     );
 }
 
-/// The committed runs, with the bound on their prediction test's mean absolute position error
-/// and the thesis's figure (THESIS_CODE §2.3). Measured (`armgym eval RUN --targets 100 --seed
-/// 12345`): TD3 E1 0.00314 m — above the thesis's 0.00244, so the bound is not the thesis's: it
-/// is our measured figure with room for another CPU's rounding (results/README.md says so, and
-/// that E1's position error misses the thesis's); DDPG E2 0.00386 m, below the thesis's
-/// 0.00588, which is the bound.
-const COMMITTED_RUNS: [(&str, f64, f64); 2] = [
-    ("results/ur3-td3-e1", 0.0033, 0.00244),
-    ("results/ur3-ddpg-e2", 0.00588, 0.00588),
+/// The committed runs, with the bounds on their prediction test's mean absolute position error
+/// acting with the trained actor (the thesis's way) and with the target actor, and the
+/// thesis's figure (THESIS_CODE §2.3). Measured (`armgym eval RUN --targets 100 --seed 12345
+/// [--actor target]`): TD3 E1 0.00310 m with the trained actor — above the thesis's 0.00244,
+/// so that bound is not the thesis's: it is our measured figure with room for another CPU's
+/// rounding (results/README.md says so) — and 0.00159 m with the target actor, below the
+/// thesis's, which is that bound; DDPG E2 0.00342 and 0.00159 m, both below the thesis's
+/// 0.00588.
+const COMMITTED_RUNS: [(&str, f64, f64, f64); 2] = [
+    ("results/ur3-td3-e1", 0.0033, 0.00244, 0.00244),
+    ("results/ur3-ddpg-e2", 0.00588, 0.00588, 0.00588),
 ];
 
 /// `armgym eval DIR --targets 100 --seed 12345` plus `extra`: its JSON (the part before the
@@ -365,8 +367,9 @@ fn eval_json(run: &str, dir: &std::path::Path, extra: &[&str]) -> Value {
 /// as `results/README.md` states — and `armgym predict` must reach the static target.
 #[test]
 fn committed_runs_pass_the_prediction_test() {
-    // (run, bound on the mean absolute position error [m], the thesis's figure [m])
-    for (run, bound, thesis) in COMMITTED_RUNS {
+    // (run, bounds on the mean absolute position error [m] with the trained and the target
+    // actor, the thesis's figure [m])
+    for (run, bound, target_bound, thesis) in COMMITTED_RUNS {
         let dir = root().join(run);
         let j = eval_json(run, &dir, &[]);
         assert_eq!(j["targets"], 100, "{run}");
@@ -377,6 +380,17 @@ fn committed_runs_pass_the_prediction_test() {
             ape <= bound,
             "{run}: mean absolute position error {ape} above {bound} (thesis {thesis})"
         );
+        // The Polyak-averaged target actor: its own, smaller error, every target still reached.
+        let jt = eval_json(run, &dir, &["--actor", "target"]);
+        assert_eq!(jt["actor"], "target", "{run}");
+        assert_eq!(jt["success_rate"], 1.0, "{run}: {jt}");
+        let ape_t = jt["mean_abs_position_error"].as_f64().expect("APE");
+        assert!(
+            ape_t <= target_bound,
+            "{run}: target actor's mean absolute position error {ape_t} above {target_bound} \
+             (thesis {thesis})"
+        );
+        assert_ne!(ape_t, ape, "{run}: the two actors act alike");
         // DDPG and TD3 act deterministically either way: `--deterministic` changes nothing.
         let jd = eval_json(run, &dir, &["--deterministic"]);
         assert_eq!(jd["actions"], "deterministic", "{run}");
@@ -407,5 +421,44 @@ fn committed_runs_pass_the_prediction_test() {
         ]));
         assert_eq!(pd["actions"], "deterministic", "{run}");
         assert_eq!(p["path"], pd["path"], "{run}");
+        let pt = stdout_json(&armgym(&[
+            "predict",
+            &dir.display().to_string(),
+            "--out",
+            &out.display().to_string(),
+            "--actor",
+            "target",
+        ]));
+        assert_eq!(pt["success"], true, "{run}: {pt}");
+        assert_eq!(pt["actor"], "target", "{run}");
     }
+}
+
+/// A run whose policy folder predates target actors (`actor.bpk` alone) still evaluates with
+/// its trained actor, and asking for the target actor says what is missing, naming the file.
+#[test]
+fn a_policy_without_a_target_actor_is_a_clear_error() {
+    let committed = root().join("results/ur3-td3-e1");
+    let dir = temp_dir("policy-without-target");
+    std::fs::create_dir_all(dir.join("policy")).unwrap();
+    // The resolved config with its robot file made absolute (it is relative to the repository).
+    let config = std::fs::read_to_string(committed.join("config.toml")).unwrap();
+    let robot = root().join("robots/ur3.toml").display().to_string();
+    let config = config.replace("\"robots/ur3.toml\"", &format!("{robot:?}"));
+    assert!(config.contains(&robot));
+    std::fs::write(dir.join("config.toml"), config).unwrap();
+    std::fs::copy(
+        committed.join("policy/actor.bpk"),
+        dir.join("policy/actor.bpk"),
+    )
+    .unwrap();
+    let j = eval_json("actor.bpk alone", &dir, &[]);
+    assert_eq!(j["success_rate"], 1.0, "{j}");
+    let o = armgym(&["eval", &dir.display().to_string(), "--actor", "target"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("actor_target.bpk") && e.contains("target policy"),
+        "{e}"
+    );
 }

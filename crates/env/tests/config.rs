@@ -80,7 +80,10 @@ fn toml_keys_override_and_unknown_keys_are_errors() {
         ("[ik]\nwaypionts = 2", &["x.toml", "waypionts"]),
         ("step_size = -0.04", &["x.toml", "step_size", "> 0"]),
         ("max_steps = 0", &["x.toml", "max_steps"]),
-        ("velocity = \"average\"", &["x.toml", "average", "final", "mean"]),
+        (
+            "velocity = \"average\"",
+            &["x.toml", "average", "final", "mean"],
+        ),
         ("[ik]\nwaypoints = 0", &["x.toml", "ik.waypoints"]),
         ("swept_samples = 100000", &["x.toml", "swept_samples"]),
     ] {

@@ -9,6 +9,7 @@ use burn::tensor::{Device, Tensor};
 
 use crate::actor::Actor;
 use crate::adam::FusedAdam;
+use crate::algorithm::ActorWeights;
 use crate::critic::Critic;
 use crate::error::Result;
 use crate::halves;
@@ -173,14 +174,15 @@ impl DeterministicNets {
         load_critic_optimizers(&mut self.critic_optims, dir)
     }
 
-    /// Writes the actor alone as `actor.bpk` into `dir`.
+    /// Writes the two actors alone into `dir`: `actor.bpk` and `actor_target.bpk`.
     pub fn save_policy(&self, dir: &Path) -> Result<()> {
-        save_module(&self.actor, &dir.join("actor.bpk"))
+        save_module(&self.actor, &dir.join(ActorWeights::Online.file()))?;
+        save_module(&self.actor_target, &dir.join(ActorWeights::Target.file()))
     }
 
-    /// Reads the actor [`DeterministicNets::save_policy`] wrote; its target copy follows it.
-    pub fn load_policy(&mut self, dir: &Path) -> Result<()> {
-        self.actor = load_module(self.actor.clone(), &dir.join("actor.bpk"))?;
+    /// Makes the chosen actor file of `dir` the acting actor; the target copy follows it.
+    pub fn load_policy(&mut self, dir: &Path, actor: ActorWeights) -> Result<()> {
+        self.actor = load_module(self.actor.clone(), &dir.join(actor.file()))?;
         self.actor_target = self.actor.valid();
         Ok(())
     }

@@ -44,6 +44,37 @@ pub trait Agent {
     fn act_random(&mut self, actions: &mut [f32]);
 }
 
+/// Which weights act when a trained deterministic agent is evaluated or deployed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum ActorWeights {
+    /// The actor being trained: what SB3's `predict` uses, so the thesis's prediction tests.
+    #[default]
+    Online,
+    /// The target actor that DDPG and TD3 keep for their targets: the Polyak average
+    /// `θ' ← τθ + (1 − τ)θ'` of the trained actor's recent weights (about the last
+    /// `policy_delay / τ` updates: 400 at the thesis's settings), which smooths the updates'
+    /// noise out of the weights. Not what the thesis evaluated.
+    Target,
+}
+
+impl ActorWeights {
+    /// `"online"` or `"target"`, as the CLI and JSON outputs spell it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ActorWeights::Online => "online",
+            ActorWeights::Target => "target",
+        }
+    }
+
+    /// The file of a policy folder or checkpoint that holds these weights.
+    pub fn file(&self) -> &'static str {
+        match self {
+            ActorWeights::Online => "actor.bpk",
+            ActorWeights::Target => "actor_target.bpk",
+        }
+    }
+}
+
 /// The losses of one update.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Losses {
@@ -149,13 +180,20 @@ pub trait OffPolicyAlgorithm: Agent {
     /// configuration and sizes.
     fn load(&mut self, dir: &Path) -> Result<()>;
 
-    /// Writes only what acting needs — the actor, as `actor.bpk` — into the folder `dir` (which
-    /// must exist), atomically: the small file a finished run keeps for evaluation.
+    /// Writes only what acting needs — the actor as `actor.bpk` and, for an agent with a target
+    /// actor (DDPG, TD3), that too as `actor_target.bpk` — into the folder `dir` (which must
+    /// exist), each atomically: the small files a finished run keeps for evaluation.
     fn save_policy(&self, dir: &Path) -> Result<()>;
 
-    /// Restores the actor [`OffPolicyAlgorithm::save_policy`] wrote (critics, targets and
-    /// optimizers keep their fresh values: enough to act and evaluate, not to resume training).
-    fn load_policy(&mut self, dir: &Path) -> Result<()>;
+    /// Makes the actor in `dir` (as [`OffPolicyAlgorithm::save_policy`] or
+    /// [`OffPolicyAlgorithm::save`] wrote it) the one that acts: the trained actor, or with
+    /// [`ActorWeights::Target`] the target actor's weights. Critics and optimizers keep their
+    /// values: enough to act and evaluate, not to resume training.
+    ///
+    /// # Errors
+    /// A missing or mismatched file (naming it); [`ActorWeights::Target`] for an agent without
+    /// a target actor (SAC).
+    fn load_policy(&mut self, dir: &Path, actor: ActorWeights) -> Result<()>;
 
     /// Time the updates so far spent in each part (since this agent was built or loaded).
     fn update_times(&self) -> UpdateTimes;

@@ -10,8 +10,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::actor_critic::DeterministicNets;
 use crate::algorithm::{
-    check_batch, finite_loss, finite_value, require, rows_of, step_in_place, Agent, AgentState,
-    BatchTensors, Lap, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
+    check_batch, finite_loss, finite_value, require, rows_of, step_in_place, ActorWeights, Agent,
+    AgentState, BatchTensors, Lap, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
 };
 use crate::error::Result;
 use crate::halves;
@@ -303,8 +303,8 @@ impl OffPolicyAlgorithm for Ddpg {
         self.nets.save_policy(dir)
     }
 
-    fn load_policy(&mut self, dir: &Path) -> Result<()> {
-        self.nets.load_policy(dir)
+    fn load_policy(&mut self, dir: &Path, actor: ActorWeights) -> Result<()> {
+        self.nets.load_policy(dir, actor)
     }
 
     fn update_times(&self) -> UpdateTimes {

@@ -100,7 +100,7 @@ pub mod vec_env;
 pub mod warm_pool;
 
 pub use algorithm::{
-    Agent, AgentState, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
+    ActorWeights, Agent, AgentState, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
 };
 pub use ddpg::{Ddpg, DdpgConfig};
 pub use error::{Result, RlError};

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use armgym_env::{Experiment, RewardKind};
 
-use crate::algorithm::OffPolicyAlgorithm;
+use crate::algorithm::{ActorWeights, OffPolicyAlgorithm};
 use crate::reach::ReachVecEnv;
 use crate::schema::RunConfig;
 use crate::trainer::{latest_checkpoint, TrainError, TrainSummary, Trainer, TrainerConfig};
@@ -178,12 +178,17 @@ fn train_on_this_thread(
 }
 
 /// Loads the newest checkpoint's agent of a run directory, with its resolved experiment; a run
-/// without checkpoints (a committed result keeps only its final actor) loads `policy/actor.bpk`,
-/// enough to act and evaluate.
+/// without checkpoints (a committed result keeps only its final policy) loads
+/// `policy/actor.bpk`, enough to act and evaluate. With [`ActorWeights::Target`] the target
+/// actor's weights (`actor_target.bpk` of the checkpoint or policy folder) act instead.
 ///
 /// # Errors
-/// A message naming what is missing or invalid.
-pub fn load_run(run_dir: &Path) -> Result<(Resolved, Box<dyn OffPolicyAlgorithm>), RunError> {
+/// A message naming what is missing or invalid (a policy folder from before target actors were
+/// kept has no `actor_target.bpk`; SAC has no target actor).
+pub fn load_run(
+    run_dir: &Path,
+    actor: ActorWeights,
+) -> Result<(Resolved, Box<dyn OffPolicyAlgorithm>), RunError> {
     let config = run_dir.join("config.toml");
     let text = std::fs::read_to_string(&config)
         .map_err(|e| RunError::Config(format!("{}: cannot read: {e}", config.display())))?;
@@ -193,24 +198,29 @@ pub fn load_run(run_dir: &Path) -> Result<(Resolved, Box<dyn OffPolicyAlgorithm>
     let spec = env_spec(&resolved).map_err(RunError::Config)?;
     let env = ReachVecEnv::new(spec, 1, 0);
     let mut agent = build_agent(&resolved, &env).map_err(|e| RunError::Config(e.to_string()))?;
-    // A run's newest checkpoint; else the final actor alone (a committed run keeps only that).
-    if let Some(ckpt) = latest_checkpoint(run_dir) {
-        agent
-            .load(&ckpt.join("agent"))
-            .map_err(|e| RunError::Train(e.into()))?;
-    } else {
-        let policy = run_dir.join(crate::trainer::POLICY_DIR);
-        if !policy.join("actor.bpk").is_file() {
-            return Err(RunError::Config(format!(
-                "{}: no checkpoint (checkpoints/step_*) and no final policy ({}/actor.bpk)",
-                run_dir.display(),
-                crate::trainer::POLICY_DIR
-            )));
+    // A run's newest checkpoint; else the final policy alone (a committed run keeps only that).
+    let dir = if let Some(ckpt) = latest_checkpoint(run_dir) {
+        let dir = ckpt.join("agent");
+        agent.load(&dir).map_err(|e| RunError::Train(e.into()))?;
+        if actor == ActorWeights::Online {
+            return Ok((resolved, agent));
         }
-        agent
-            .load_policy(&policy)
-            .map_err(|e| RunError::Train(e.into()))?;
+        dir
+    } else {
+        run_dir.join(crate::trainer::POLICY_DIR)
+    };
+    let file = dir.join(actor.file());
+    if !file.is_file() {
+        return Err(RunError::Config(format!(
+            "{}: no checkpoint (checkpoints/step_*) and no {} policy ({})",
+            run_dir.display(),
+            actor.name(),
+            file.display()
+        )));
     }
+    agent
+        .load_policy(&dir, actor)
+        .map_err(|e| RunError::Train(e.into()))?;
     Ok((resolved, agent))
 }
 

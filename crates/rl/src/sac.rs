@@ -11,11 +11,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::actor_critic::{adam, load_critic_optimizers, save_critic_optimizers};
 use crate::algorithm::{
-    check_batch, finite_loss, normal_matrix, require, rows_of, Agent, AgentState, BatchTensors,
-    Lap, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
+    check_batch, finite_loss, normal_matrix, require, rows_of, ActorWeights, Agent, AgentState,
+    BatchTensors, Lap, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
 };
 use crate::critic::Critic;
-use crate::error::Result;
+use crate::error::{Result, RlError};
 use crate::gaussian::GaussianActor;
 use crate::mlp::NetArch;
 use crate::noise::{explore, fill_uniform};
@@ -442,8 +442,13 @@ impl OffPolicyAlgorithm for Sac {
         save_module(&self.actor, &dir.join("actor.bpk"))
     }
 
-    fn load_policy(&mut self, dir: &Path) -> Result<()> {
-        self.actor = load_module(self.actor.clone(), &dir.join("actor.bpk"))?;
+    fn load_policy(&mut self, dir: &Path, actor: ActorWeights) -> Result<()> {
+        if actor == ActorWeights::Target {
+            return Err(RlError::Config(
+                "SAC has no target actor (only target critics): use the online actor".into(),
+            ));
+        }
+        self.actor = load_module(self.actor.clone(), &dir.join(actor.file()))?;
         Ok(())
     }
 
@@ -497,6 +502,29 @@ mod tests {
     /// SB3's `predict` default samples from the squashed Gaussian (THESIS_CODE §2.3): actions
     /// vary from call to call around the mean action and ignore the collection-time random
     /// actions (here every collected action would be uniform).
+    #[test]
+    fn has_no_target_actor_to_load() {
+        let mut agent = Sac::new(
+            SacConfig {
+                net_arch: NetArch::relu(&[8, 8]),
+                ..SacConfig::default()
+            },
+            3,
+            2,
+            5,
+            &Device::flex(),
+        )
+        .expect("valid");
+        let dir = std::env::temp_dir().join(format!("armgym-sac-policy-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        agent.save_policy(&dir).unwrap();
+        assert!(!dir.join("actor_target.bpk").exists());
+        agent.load_policy(&dir, ActorWeights::Online).unwrap();
+        let e = agent.load_policy(&dir, ActorWeights::Target).unwrap_err();
+        assert!(e.to_string().contains("no target actor"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
     #[test]
     fn predict_actions_sample_the_policy_without_exploration() {
         let mut agent = Sac::new(
@@ -584,7 +612,7 @@ mod tests {
         assert!(
             matches!(
                 err,
-                crate::error::RlError::NonFiniteLoss {
+                RlError::NonFiniteLoss {
                     algorithm: "SAC",
                     step: 1,
                     ..

@@ -9,8 +9,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::actor_critic::DeterministicNets;
 use crate::algorithm::{
-    check_batch, finite_loss, finite_value, normal_matrix, require, rows_of, step_in_place, Agent,
-    AgentState, BatchTensors, Lap, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
+    check_batch, finite_loss, finite_value, normal_matrix, require, rows_of, step_in_place,
+    ActorWeights, Agent, AgentState, BatchTensors, Lap, Losses, OffPolicyAlgorithm, Schedule,
+    TrainFreq, UpdateTimes,
 };
 use crate::error::Result;
 use crate::halves;
@@ -353,8 +354,8 @@ impl OffPolicyAlgorithm for Td3 {
         self.nets.save_policy(dir)
     }
 
-    fn load_policy(&mut self, dir: &Path) -> Result<()> {
-        self.nets.load_policy(dir)
+    fn load_policy(&mut self, dir: &Path, actor: ActorWeights) -> Result<()> {
+        self.nets.load_policy(dir, actor)
     }
 
     fn update_times(&self) -> UpdateTimes {

@@ -68,7 +68,8 @@ fn smoke_experiment_learns_to_reach() {
     let summary = run::train(&resolved, &dir, false, false).expect("trains");
     let train_s = start.elapsed().as_secs_f64();
 
-    let (_, mut agent) = run::load_run(&dir).expect("the run loads");
+    let (_, mut agent) =
+        run::load_run(&dir, armgym_rl::ActorWeights::Online).expect("the run loads");
     let spec = run::env_spec(&resolved).expect("spec");
     let mut env = ReachVecEnv::new(spec.clone(), TARGETS, 0);
     let rows = evaluate(

@@ -100,7 +100,7 @@ fn checkpoint_and_resume_keep_the_counters_and_the_agent() {
 
     // The loaded agent acts exactly as the trained one did at the checkpoint: load twice
     // and compare, then compare with the agent restored by resume below.
-    let (_, mut a) = run::load_run(&dir).unwrap();
+    let (_, mut a) = run::load_run(&dir, armgym_rl::ActorWeights::Online).unwrap();
     let spec = run::env_spec(&resolved).unwrap();
     let env = ReachVecEnv::new(spec, 1, 0);
     let obs: Vec<f32> = (0..12 * 5).map(|i| (i as f32 * 0.37).sin() * 0.3).collect();
@@ -115,6 +115,24 @@ fn checkpoint_and_resume_keep_the_counters_and_the_agent() {
     b.act(&obs, true, &mut act2).unwrap();
     assert_eq!(act1, act2);
     assert_eq!(b.n_updates(), first_updates);
+
+    // The target actor: loaded from the checkpoint it differs from the trained actor (it
+    // averages its recent weights), and the final policy folder holds the same weights.
+    let (_, mut t) = run::load_run(&dir, armgym_rl::ActorWeights::Target).unwrap();
+    let mut act_t = vec![0.0; 15];
+    t.act(&obs, true, &mut act_t).unwrap();
+    assert_ne!(act_t, act1, "the target actor lags the trained one");
+    let policy = dir.join(armgym_rl::trainer::POLICY_DIR);
+    for (which, want) in [
+        (armgym_rl::ActorWeights::Online, &act1),
+        (armgym_rl::ActorWeights::Target, &act_t),
+    ] {
+        let mut c = run::build_agent(&resolved, &env).unwrap();
+        c.load_policy(&policy, which).unwrap();
+        let mut got = vec![0.0; 15];
+        c.act(&obs, true, &mut got).unwrap();
+        assert_eq!(&got, want, "{which:?}");
+    }
 
     // Resume to 700 steps: the global step continues from the checkpoint.
     let mut doc = resolved.document.clone();
