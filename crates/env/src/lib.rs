@@ -33,8 +33,8 @@
 //! model has no residual: with `velocity = "final"` (the default) these entries are zero, as
 //! near as can be to what the thesis's agents saw. `velocity = "mean"` gives the mean of
 //! `J_P·θ̇` over the step instead, exactly `Δp / T` for any profile (zero after a step that did
-//! not move), which hands the agent its last displacement. Measured: TD3 on UR3 E1 reaches the
-//! 0.98 criterion in fewer steps with `final` (results/README.md).
+//! not move), which hands the agent its last displacement. `results/README.md` compares the
+//! two on nine seeds of TD3 on UR3 E1.
 //!
 //! - [`Task`]: home, Search and Target boxes, obstacle, from the robot file's `[tasks.NAME]`.
 //! - [`EnvConfig`]: the `[environment]` settings; [`Experiment`] reads an experiment file.
