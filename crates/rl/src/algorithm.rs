@@ -195,6 +195,10 @@ pub trait OffPolicyAlgorithm: Agent {
     /// a target actor (SAC).
     fn load_policy(&mut self, dir: &Path, actor: ActorWeights) -> Result<()>;
 
+    /// Whether the agent keeps a target actor ([`ActorWeights::Target`] can act): DDPG and TD3
+    /// do, SAC does not.
+    fn has_target_actor(&self) -> bool;
+
     /// Time the updates so far spent in each part (since this agent was built or loaded).
     fn update_times(&self) -> UpdateTimes;
 }

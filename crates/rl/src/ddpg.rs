@@ -307,6 +307,10 @@ impl OffPolicyAlgorithm for Ddpg {
         self.nets.load_policy(dir, actor)
     }
 
+    fn has_target_actor(&self) -> bool {
+        true
+    }
+
     fn update_times(&self) -> UpdateTimes {
         self.times
     }

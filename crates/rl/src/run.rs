@@ -198,8 +198,16 @@ pub fn load_run(
     let spec = env_spec(&resolved).map_err(RunError::Config)?;
     let env = ReachVecEnv::new(spec, 1, 0);
     let mut agent = build_agent(&resolved, &env).map_err(|e| RunError::Config(e.to_string()))?;
+    if actor == ActorWeights::Target && !agent.has_target_actor() {
+        return Err(RunError::Config(format!(
+            "{}: {} keeps no target actor (only target critics): evaluate its online actor",
+            run_dir.display(),
+            agent.name()
+        )));
+    }
     // A run's newest checkpoint; else the final policy alone (a committed run keeps only that).
-    let dir = if let Some(ckpt) = latest_checkpoint(run_dir) {
+    let checkpoint = latest_checkpoint(run_dir);
+    let dir = if let Some(ckpt) = &checkpoint {
         let dir = ckpt.join("agent");
         agent.load(&dir).map_err(|e| RunError::Train(e.into()))?;
         if actor == ActorWeights::Online {
@@ -211,10 +219,17 @@ pub fn load_run(
     };
     let file = dir.join(actor.file());
     if !file.is_file() {
+        let why = if checkpoint.is_some() {
+            format!("the newest checkpoint has no {} actor", actor.name())
+        } else {
+            format!(
+                "no checkpoint (checkpoints/step_*) and no {} policy",
+                actor.name()
+            )
+        };
         return Err(RunError::Config(format!(
-            "{}: no checkpoint (checkpoints/step_*) and no {} policy ({})",
+            "{}: {why} ({})",
             run_dir.display(),
-            actor.name(),
             file.display()
         )));
     }

@@ -452,6 +452,10 @@ impl OffPolicyAlgorithm for Sac {
         Ok(())
     }
 
+    fn has_target_actor(&self) -> bool {
+        false
+    }
+
     fn update_times(&self) -> UpdateTimes {
         self.times
     }

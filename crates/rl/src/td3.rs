@@ -358,6 +358,10 @@ impl OffPolicyAlgorithm for Td3 {
         self.nets.load_policy(dir, actor)
     }
 
+    fn has_target_actor(&self) -> bool {
+        true
+    }
+
     fn update_times(&self) -> UpdateTimes {
         self.times
     }
