@@ -334,15 +334,20 @@ fn solver_failures_truncate_with_their_reason() {
     assert_eq!(env.joints(), &q0[..]);
 }
 
-#[test]
-fn observations_come_from_fk_of_the_new_joints() {
-    let s = spec(
-        "irb120",
+/// The robot's default environment with the `mean` velocity observation.
+fn mean_velocity(robot: &str) -> Arc<EnvSpec> {
+    spec(
+        robot,
         EnvConfig {
             velocity: VelocityObservation::Mean,
             ..EnvConfig::default()
         },
-    );
+    )
+}
+
+#[test]
+fn observations_come_from_fk_of_the_new_joints() {
+    let s = mean_velocity("irb120");
     let mut env = Env::new(s.clone(), 3, 0);
     let rot = *s.home_rotation();
     let mut rng = StdRng::seed_from_u64(9);
@@ -376,15 +381,9 @@ fn observations_come_from_fk_of_the_new_joints() {
 #[test]
 fn final_velocity_is_zero_and_changes_nothing_else() {
     // The rest-to-rest motion ends at rest: `velocity = "final"` (the default) observes zero
-    // velocity, and
-    // the episode (joints, rewards, infos, every other observation entry) is the mean mode's.
-    let mean = spec(
-        "ur3",
-        EnvConfig {
-            velocity: VelocityObservation::Mean,
-            ..EnvConfig::default()
-        },
-    );
+    // velocity, and the episode (joints, rewards, infos, every other observation entry) is the
+    // mean mode's.
+    let mean = mean_velocity("ur3");
     let fin = spec("ur3", EnvConfig::default());
     let mut a_env = Env::new(mean, 5, 2);
     let mut b_env = Env::new(fin, 5, 2);
