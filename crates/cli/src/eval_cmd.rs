@@ -3,10 +3,11 @@
 //! `targets` fresh targets, one episode each, acting as the thesis's scripts did (SB3's
 //! `predict` default: SAC samples from its policy, DDPG and TD3 act deterministically;
 //! `--deterministic` makes SAC give its mean action too; `--actor target` lets DDPG's or TD3's
-//! Polyak-averaged target actor act instead of the trained one); success rate = successes / targets; mean
-//! reward, episode length and absolute position error summed over the *successful* episodes
-//! and divided by the number of targets (the thesis's way), and also divided by the number
-//! of successes (`*_per_success`). JSON on stdout, then a Markdown table row.
+//! Polyak-averaged target actor act instead of the trained one); success rate = successes /
+//! targets; mean reward, episode length and absolute position error summed over the
+//! *successful* episodes and divided by the number of targets (the thesis's way), and also
+//! divided by the number of successes (`*_per_success`). JSON on stdout, then a Markdown table
+//! row.
 
 use crate::train_cmd::ActorArg;
 use armgym_rl::reach::ReachVecEnv;

@@ -1,7 +1,7 @@
 //! `armgym predict RUN_DIR [--target x,y,z|random] [--out DIR] [--seed S] [--deterministic]
-//! [--actor target]`: one episode of a
-//! trained run's policy towards one target, the end-effector path, and its smoothing by a cubic
-//! B-spline as in the thesis's static-target test (THESIS_CODE.md §2.4, §7.5).
+//! [--actor target]`: one episode of a trained run's policy towards one target, the
+//! end-effector path, and its smoothing by a cubic B-spline as in the thesis's static-target
+//! test (THESIS_CODE.md §2.4, §7.5).
 //!
 //! * The run is loaded exactly as `armgym eval` loads it (resolved `config.toml`, newest
 //!   checkpoint = the final one of a finished run), and acts as `armgym eval` does: as the
