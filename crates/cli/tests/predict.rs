@@ -434,6 +434,29 @@ fn committed_runs_pass_the_prediction_test() {
     }
 }
 
+/// The other robots' committed 100 000-step TD3 E1 runs (`results/other-robots/`) with the
+/// thesis's mean absolute position error for each (THESIS_CODE §2.3): the prediction test
+/// (`armgym eval`, seed 12345) must give success 1.0 and, with the trained actor (the thesis's
+/// way), an error at or below the thesis's.
+const OTHER_ROBOT_RUNS: [(&str, f64); OTHER_ROBOTS] = [
+    ("results/other-robots/epson-ls3-td3-e1", 0.00303),
+    ("results/other-robots/irb120-td3-e1", 0.00559),
+];
+const OTHER_ROBOTS: usize = 2;
+
+#[test]
+fn other_robot_runs_pass_the_prediction_test() {
+    for (run, thesis) in OTHER_ROBOT_RUNS {
+        let j = eval_json(run, &root().join(run), &[]);
+        assert_eq!(j["success_rate"], 1.0, "{run}: {j}");
+        let ape = j["mean_abs_position_error"].as_f64().expect("APE");
+        assert!(
+            ape <= thesis,
+            "{run}: mean absolute position error {ape} above the thesis's {thesis}"
+        );
+    }
+}
+
 /// A run whose policy folder predates target actors (`actor.bpk` alone) still evaluates with
 /// its trained actor, and asking for the target actor says what is missing, naming the file.
 #[test]
