@@ -403,32 +403,20 @@ fn committed_runs_pass_the_prediction_test() {
             assert_eq!(j[key], jd[key], "{run}: {key}");
         }
         let out = temp_dir("predict-committed");
-        let p = stdout_json(&armgym(&[
-            "predict",
-            &dir.display().to_string(),
-            "--out",
-            &out.display().to_string(),
-        ]));
+        let (d, o) = (dir.display().to_string(), out.display().to_string());
+        let predict = |extra: &[&str]| {
+            let mut args = vec!["predict", &d, "--out", &o];
+            args.extend_from_slice(extra);
+            stdout_json(&armgym(&args))
+        };
+        let p = predict(&[]);
         assert_eq!(p["success"], true, "{run}: {p}");
         assert_eq!(p["actions"], "predict", "{run}");
         // The same path with `--deterministic` (DDPG, TD3).
-        let pd = stdout_json(&armgym(&[
-            "predict",
-            &dir.display().to_string(),
-            "--out",
-            &out.display().to_string(),
-            "--deterministic",
-        ]));
+        let pd = predict(&["--deterministic"]);
         assert_eq!(pd["actions"], "deterministic", "{run}");
         assert_eq!(p["path"], pd["path"], "{run}");
-        let pt = stdout_json(&armgym(&[
-            "predict",
-            &dir.display().to_string(),
-            "--out",
-            &out.display().to_string(),
-            "--actor",
-            "target",
-        ]));
+        let pt = predict(&["--actor", "target"]);
         assert_eq!(pt["success"], true, "{run}: {pt}");
         assert_eq!(pt["actor"], "target", "{run}");
     }
