@@ -6,12 +6,16 @@
 //! Polyak-averaged target actor act instead of the trained one); success rate = successes /
 //! targets; mean reward, episode length and absolute position error summed over the
 //! *successful* episodes and divided by the number of targets (the thesis's way), and also
-//! divided by the number of successes (`*_per_success`). JSON on stdout, then a Markdown table
-//! row.
+//! divided by the number of successes (`*_per_success`). The same figures of a straight-line
+//! controller (`a = clip((p_d − p)/step)`, [`armgym_env::policy::proportional`]) on the same
+//! targets come under `"straight_line"`: what a reacher that never detours scores on this
+//! draw, so a run is compared with the task's geometry and not with another draw of targets.
+//! JSON on stdout, then a Markdown table row for the policy and one for the straight line.
 
 use crate::train_cmd::ActorArg;
 use armgym_rl::reach::ReachVecEnv;
-use armgym_rl::trainer::{evaluate, EvalActions};
+use armgym_rl::trainer::{evaluate, evaluate_with, EpisodeRow, EvalActions};
+use armgym_rl::RlError;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -44,59 +48,110 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let (resolved, mut agent) = crate::train_cmd::load(&args.run_dir, args.actor)?;
     armgym_rl::run::set_threads(resolved.run.training.threads);
     let spec = armgym_rl::run::env_spec(&resolved).map_err(crate::error::InputError)?;
-    let mut env = ReachVecEnv::new(spec, args.targets, args.seed);
+    let mut env = ReachVecEnv::new(spec.clone(), args.targets, args.seed);
     let how = if args.deterministic {
         EvalActions::Deterministic
     } else {
         EvalActions::Predict
     };
     let rows = evaluate(agent.as_mut(), &mut env, args.seed, how)?;
-    let n = args.targets as f64;
-    let ok: Vec<_> = rows.iter().filter(|r| r.success).collect();
-    let k = ok.len() as f64;
-    // `+ 0.0`: an empty float sum is −0.0, which would print as "-0.0" with no successes.
-    let sum = |f: &dyn Fn(&armgym_rl::trainer::EpisodeRow) -> f64| {
-        ok.iter().map(|r| f(r)).sum::<f64>() + 0.0
-    };
-    let (rew, len, ape) = (
-        sum(&|r| r.reward),
-        sum(&|r| f64::from(r.length)),
-        sum(&|r| r.distance),
-    );
-    let per = |s: f64| if k > 0.0 { s / k } else { f64::NAN };
-    let json = serde_json::json!({
+    let mut line_env = ReachVecEnv::new(spec.clone(), args.targets, args.seed);
+    let line_rows = evaluate_with(&mut line_env, args.seed, &mut |flat, actions| {
+        armgym_env::policy::proportional_batch(&spec, flat, actions)
+            .map_err(|e| RlError::Config(e.to_string()))
+    })?;
+    let policy = Scores::of(&rows);
+    let line = Scores::of(&line_rows);
+    let mut json = serde_json::json!({
         "run_dir": args.run_dir.display().to_string(),
         "algorithm": agent.name(),
         "targets": args.targets,
         "seed": args.seed,
         "actions": if args.deterministic { "deterministic" } else { "predict" },
         "actor": armgym_rl::ActorWeights::from(args.actor).name(),
-        "successes": ok.len(),
-        "success_rate": k / n,
-        "mean_reward": rew / n,
-        "mean_episode_length": len / n,
-        "mean_abs_position_error": ape / n,
-        "mean_reward_per_success": per(rew),
-        "mean_episode_length_per_success": per(len),
-        "mean_abs_position_error_per_success": per(ape),
-        "mean_reward_all": rows.iter().map(|r| r.reward).sum::<f64>() / n,
-        "mean_episode_length_all": rows.iter().map(|r| f64::from(r.length)).sum::<f64>() / n,
     });
+    policy.write_into(&mut json);
+    let mut line_json = serde_json::json!({});
+    line.write_into(&mut line_json);
+    json["straight_line"] = line_json;
     writeln!(out, "{}", serde_json::to_string_pretty(&json)?)?;
-    writeln!(
-        out,
-        "| {} | {}{} | {:.2} | {:.3} | {:.2} | {:.4} |",
-        args.run_dir.display(),
+    let name = format!(
+        "{}{}",
         agent.name(),
         if args.actor == ActorArg::Target {
             " (target actor)"
         } else {
             ""
-        },
-        k / n,
-        rew / n,
-        len / n,
-        ape / n
+        }
+    );
+    let dir = args.run_dir.display().to_string();
+    writeln!(out, "{}", policy.markdown_row(&dir, &name))?;
+    writeln!(
+        out,
+        "{}",
+        line.markdown_row(&dir, "straight line (same targets)")
     )?;
     Ok(())
+}
+
+/// The prediction test's figures of one set of episodes (THESIS_CODE §2.3).
+struct Scores {
+    targets: f64,
+    successes: usize,
+    reward: f64,
+    length: f64,
+    ape: f64,
+    reward_all: f64,
+    length_all: f64,
+}
+
+impl Scores {
+    fn of(rows: &[EpisodeRow]) -> Self {
+        let ok: Vec<_> = rows.iter().filter(|r| r.success).collect();
+        // `+ 0.0`: an empty float sum is −0.0, which would print as "-0.0" with no successes.
+        let sum = |f: &dyn Fn(&EpisodeRow) -> f64| ok.iter().map(|r| f(r)).sum::<f64>() + 0.0;
+        Self {
+            targets: rows.len() as f64,
+            successes: ok.len(),
+            reward: sum(&|r| r.reward),
+            length: sum(&|r| f64::from(r.length)),
+            ape: sum(&|r| r.distance),
+            reward_all: rows.iter().map(|r| r.reward).sum::<f64>(),
+            length_all: rows.iter().map(|r| f64::from(r.length)).sum::<f64>(),
+        }
+    }
+
+    /// Adds the figures to a JSON object: the thesis's (sums over the successes divided by
+    /// the targets), per success, and over all episodes.
+    fn write_into(&self, json: &mut serde_json::Value) {
+        let (n, k) = (self.targets, self.successes as f64);
+        let per = |s: f64| if k > 0.0 { s / k } else { f64::NAN };
+        let fields = [
+            ("success_rate", k / n),
+            ("mean_reward", self.reward / n),
+            ("mean_episode_length", self.length / n),
+            ("mean_abs_position_error", self.ape / n),
+            ("mean_reward_per_success", per(self.reward)),
+            ("mean_episode_length_per_success", per(self.length)),
+            ("mean_abs_position_error_per_success", per(self.ape)),
+            ("mean_reward_all", self.reward_all / n),
+            ("mean_episode_length_all", self.length_all / n),
+        ];
+        json["successes"] = self.successes.into();
+        for (key, value) in fields {
+            // serde_json writes a NaN as null.
+            json[key] = value.into();
+        }
+    }
+
+    fn markdown_row(&self, dir: &str, name: &str) -> String {
+        let n = self.targets;
+        format!(
+            "| {dir} | {name} | {:.2} | {:.3} | {:.2} | {:.4} |",
+            self.successes as f64 / n,
+            self.reward / n,
+            self.length / n,
+            self.ape / n
+        )
+    }
 }

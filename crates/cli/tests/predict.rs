@@ -360,6 +360,29 @@ fn eval_json(run: &str, dir: &std::path::Path, extra: &[&str]) -> Value {
     serde_json::from_str(json).unwrap_or_else(|e| panic!("{run}: {e}: {text}"))
 }
 
+/// The policy's prediction-test figures beside the straight-line controller's on the same
+/// targets (`"straight_line"` in the JSON): the line reaches every target, and a policy that
+/// learned to reach takes at most 0.05 steps more on average and gives up at most 0.01 of
+/// mean reward (measured: 0.00–0.01 steps and 0.001–0.004 for every committed run, either
+/// actor).
+fn assert_straight(run: &str, j: &Value) {
+    let line = &j["straight_line"];
+    assert_eq!(line["success_rate"], 1.0, "{run}: {j}");
+    let f = |v: &Value, k: &str| v[k].as_f64().unwrap_or_else(|| panic!("{run}: {k}: {v}"));
+    let (len, len_line) = (f(j, "mean_episode_length"), f(line, "mean_episode_length"));
+    let (rew, rew_line) = (f(j, "mean_reward"), f(line, "mean_reward"));
+    assert!(
+        len <= len_line + 0.05,
+        "{run}: {len} steps, the straight line {len_line}"
+    );
+    assert!(
+        rew >= rew_line - 0.01,
+        "{run}: reward {rew}, the straight line {rew_line}"
+    );
+    // The line lands on the target unless it gets within the success radius on the way.
+    assert!(f(line, "mean_abs_position_error") < 0.01, "{run}: {line}");
+}
+
 /// The committed 100 000-step runs, as they are in the repository (final actor only, no
 /// checkpoints): the thesis's prediction test on 100 targets (`armgym eval`, seed 12345) must
 /// give success 1.0 and a mean absolute position error at or below the bound — the thesis's
@@ -375,6 +398,7 @@ fn committed_runs_pass_the_prediction_test() {
         assert_eq!(j["targets"], 100, "{run}");
         assert_eq!(j["actions"], "predict", "{run}");
         assert_eq!(j["success_rate"], 1.0, "{run}: {j}");
+        assert_straight(run, &j);
         let ape = j["mean_abs_position_error"].as_f64().expect("APE");
         assert!(
             ape <= bound,
@@ -384,6 +408,7 @@ fn committed_runs_pass_the_prediction_test() {
         let jt = eval_json(run, &dir, &["--actor", "target"]);
         assert_eq!(jt["actor"], "target", "{run}");
         assert_eq!(jt["success_rate"], 1.0, "{run}: {jt}");
+        assert_straight(run, &jt);
         let ape_t = jt["mean_abs_position_error"].as_f64().expect("APE");
         assert!(
             ape_t <= target_bound,
@@ -451,6 +476,7 @@ fn other_robot_runs_pass_the_prediction_test() {
         for (extra, bound) in [(&[][..], bound), (&["--actor", "target"][..], thesis)] {
             let j = eval_json(run, &root().join(run), extra);
             assert_eq!(j["success_rate"], 1.0, "{run} {extra:?}: {j}");
+            assert_straight(run, &j);
             let ape = j["mean_abs_position_error"].as_f64().expect("APE");
             assert!(
                 ape <= bound,

@@ -99,6 +99,25 @@ pub fn evaluate<E: EpisodeEnv + ?Sized>(
     seed: u64,
     how: EvalActions,
 ) -> crate::Result<Vec<EpisodeRow>> {
+    evaluate_with(env, seed, &mut |flat, actions| match how {
+        EvalActions::Deterministic => agent.act(flat, true, actions),
+        EvalActions::Predict => agent.act_predict(flat, actions),
+    })
+}
+
+/// A policy as [`evaluate_with`] calls it: N flat observation rows in, N action rows out.
+pub type PolicyFn<'a> = dyn FnMut(&[f32], &mut [f32]) -> crate::Result<()> + 'a;
+
+/// [`evaluate`] with any policy: `act(flat_obs, actions)` gets the N flat observation rows
+/// (observation, achieved goal, desired goal) of all copies — those already finished
+/// included, whose actions are ignored — and writes N action rows. The first error of `act`
+/// ends the evaluation. Scripted yardsticks (a straight-line controller) are scored on
+/// exactly the targets a trained policy gets with the same `seed`.
+pub fn evaluate_with<E: EpisodeEnv + ?Sized>(
+    env: &mut E,
+    seed: u64,
+    act: &mut PolicyFn<'_>,
+) -> crate::Result<Vec<EpisodeRow>> {
     let spec = env.spec();
     let n = spec.num_envs;
     let mut obs = GoalObs::for_spec(&spec);
@@ -111,10 +130,7 @@ pub fn evaluate<E: EpisodeEnv + ?Sized>(
     let mut len = vec![0u32; n];
     while rows.iter().any(Option::is_none) {
         obs.flatten_into(&mut flat);
-        match how {
-            EvalActions::Deterministic => agent.act(&flat, true, &mut actions)?,
-            EvalActions::Predict => agent.act_predict(&flat, &mut actions)?,
-        }
+        act(&flat, &mut actions)?;
         env.step(&actions, &mut out);
         for i in 0..n {
             if rows[i].is_some() {
