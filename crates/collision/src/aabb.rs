@@ -32,6 +32,16 @@ impl Aabb {
         (self.max - self.min) * 0.5
     }
 
+    /// The box grown by `margin` on every side (a negative margin shrinks it; the result is
+    /// not checked for min ≤ max).
+    pub fn inflated(&self, margin: f64) -> Aabb {
+        let m = Vector3::repeat(margin);
+        Aabb {
+            min: self.min - m,
+            max: self.max + m,
+        }
+    }
+
     /// Whether `p` lies in the box, faces included (the thesis's point-in-AABB is inclusive).
     pub fn contains(&self, p: &Vector3<f64>) -> bool {
         (0..3).all(|i| p[i] >= self.min[i] && p[i] <= self.max[i])

@@ -42,19 +42,25 @@ pub enum SphereMode {
     Ball,
 }
 
-/// A set of obstacles and the sphere mode.
+/// A set of obstacles, the sphere mode and a collision margin.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Obstacles {
     /// The obstacles.
     pub items: Vec<Obstacle>,
     /// How spheres are checked.
     pub sphere_mode: SphereMode,
+    /// Clearance added on every side of every obstacle [m] (≥ 0): boxes, and spheres checked
+    /// as their AABB, grow by `margin` per side (still boxes, as PyBullet's `getAABB` of a
+    /// convex mesh is its AABB plus the shape's collision margin); balls grow by `margin` in
+    /// radius. 0: the bare geometry.
+    pub margin: f64,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ObstaclesFile {
     sphere_mode: Option<SphereMode>,
+    margin: Option<f64>,
     #[serde(default)]
     obstacles: Vec<ObstacleSpec>,
 }
@@ -70,6 +76,7 @@ impl Obstacles {
     /// Parses an obstacle file:
     /// ```toml
     /// sphere_mode = "aabb"        # or "ball"; default "aabb" (the thesis)
+    /// margin = 0.0                # clearance added on every side [m]; default 0
     /// [[obstacles]]
     /// kind = "sphere"
     /// center = [0.3, 0.0, 0.2]
@@ -82,7 +89,7 @@ impl Obstacles {
     ///
     /// # Errors
     /// [`CollisionError::Parse`] for invalid TOML or unknown keys; [`CollisionError::Invalid`]
-    /// for non-finite values, negative sizes or radii.
+    /// for non-finite values, negative sizes, radii or margin.
     pub fn parse(text: &str, file: &Path) -> Result<Obstacles, CollisionError> {
         let spec: ObstaclesFile = toml::from_str(text).map_err(|e| CollisionError::Parse {
             file: file.to_path_buf(),
@@ -94,6 +101,13 @@ impl Obstacles {
             expected,
         };
         let finite = |v: &[f64; 3]| v.iter().all(|x| x.is_finite());
+        let margin = spec.margin.unwrap_or(0.0);
+        if !(margin.is_finite() && margin >= 0.0) {
+            return Err(invalid(
+                "margin".into(),
+                format!("a finite margin >= 0 [m], got {margin}"),
+            ));
+        }
         let mut items = Vec::with_capacity(spec.obstacles.len());
         for (i, o) in spec.obstacles.iter().enumerate() {
             items.push(match o {
@@ -138,6 +152,7 @@ impl Obstacles {
         Ok(Obstacles {
             items,
             sphere_mode: spec.sphere_mode.unwrap_or_default(),
+            margin,
         })
     }
 
@@ -154,15 +169,16 @@ impl Obstacles {
     }
 
     /// The first (collider, obstacle) pair that overlaps, checking every placed box against
-    /// every obstacle (as the thesis does), or `None`.
+    /// every obstacle grown by [`Obstacles::margin`] (as the thesis does), or `None`.
     pub fn collides(&self, placed: &PlacedBoxes) -> Option<(usize, usize)> {
+        let m = self.margin;
         for (k, o) in self.items.iter().enumerate() {
             for (i, b) in placed.boxes().iter().enumerate() {
                 let hit = match (o, self.sphere_mode) {
                     (Obstacle::Sphere { center, radius }, SphereMode::Ball) => {
-                        obb_ball_intersects(b, center, *radius)
+                        obb_ball_intersects(b, center, *radius + m)
                     }
-                    _ => obb_aabb_intersects(b, &o.aabb()),
+                    _ => obb_aabb_intersects(b, &o.aabb().inflated(m)),
                 };
                 if hit {
                     return Some((i, k));
@@ -177,18 +193,19 @@ impl Obstacles {
         self.distance(p) <= 0.0
     }
 
-    /// Signed distance from `p` to the nearest obstacle surface [m]: positive outside,
-    /// negative inside, `+∞` when there are no obstacles. Spheres count as their AABB in
-    /// [`SphereMode::Aabb`] and as balls in [`SphereMode::Ball`], consistently with
-    /// [`Obstacles::collides`].
+    /// Signed distance from `p` to the nearest obstacle surface [m], the obstacles grown by
+    /// [`Obstacles::margin`]: positive outside, negative inside, `+∞` when there are no
+    /// obstacles. Spheres count as their AABB in [`SphereMode::Aabb`] and as balls in
+    /// [`SphereMode::Ball`], consistently with [`Obstacles::collides`].
     pub fn distance(&self, p: &Vector3<f64>) -> f64 {
+        let m = self.margin;
         self.items
             .iter()
             .map(|o| match (o, self.sphere_mode) {
                 (Obstacle::Sphere { center, radius }, SphereMode::Ball) => {
-                    (p - center).norm() - radius
+                    (p - center).norm() - (radius + m)
                 }
-                _ => o.aabb().signed_distance(p),
+                _ => o.aabb().inflated(m).signed_distance(p),
             })
             .fold(f64::INFINITY, f64::min)
     }

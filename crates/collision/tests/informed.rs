@@ -99,6 +99,7 @@ fn obstacles_and_bad_input() {
             radius: 0.02,
         }],
         sphere_mode: SphereMode::Ball,
+        margin: 0.0,
     };
     let r = informed_ik(&robot, &model, &near, &target, home, &opts, &mut scratch).unwrap();
     assert!(r.ik.converged);
@@ -113,6 +114,7 @@ fn obstacles_and_bad_input() {
             radius: 0.02,
         }],
         sphere_mode: SphereMode::Ball,
+        margin: 0.0,
     };
     let r = informed_ik(&robot, &model, &far, &target, home, &opts, &mut scratch).unwrap();
     assert!(r.success(), "{:?}", r.failure);

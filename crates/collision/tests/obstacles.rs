@@ -53,6 +53,7 @@ fn sphere_modes_differ_at_the_corners() {
     let mut o = Obstacles {
         items: vec![sphere],
         sphere_mode: SphereMode::Aabb,
+        margin: 0.0,
     };
     assert_eq!(o.collides(&placed), Some((0, 0)));
     o.sphere_mode = SphereMode::Ball;
@@ -111,6 +112,7 @@ fn bad_files_name_the_key() {
             "colour",
         ),
         ("sphere_mode = \"exact\"\n", "sphere_mode"),
+        ("margin = -0.002\n", "margin"),
         ("obstacle = []\n", "obstacle"),
     ];
     for (text, needle) in cases {
@@ -119,4 +121,46 @@ fn bad_files_name_the_key() {
             .to_string();
         assert!(e.contains("obs.toml") && e.contains(needle), "{e}");
     }
+}
+
+/// A margin grows boxes (and spheres checked as boxes) per side, still boxes, and balls in
+/// radius, in `collides` and `distance` alike.
+#[test]
+fn the_margin_grows_every_obstacle() {
+    let text = "margin = 0.002\n[[obstacles]]\nkind = \"sphere\"\ncenter = [0.0, 0.0, 0.0]\nradius = 0.015\n";
+    let mut o = Obstacles::parse(text, Path::new("obs.toml")).unwrap();
+    assert_eq!(o.margin, 0.002);
+    assert_eq!(o.sphere_mode, SphereMode::Aabb);
+    // A 2 mm cube whose inner face is 16 mm out along x: outside the bare 15 mm box, inside
+    // the grown 17 mm one.
+    let probe = Obb::from_aabb(&Aabb::from_center_size(
+        Vector3::new(0.017, 0.0, 0.0),
+        Vector3::repeat(0.002),
+    ));
+    let mut placed = PlacedBoxes::new();
+    fill(&mut placed, probe);
+    assert_eq!(o.collides(&placed), Some((0, 0)));
+    let p = Vector3::new(0.018, 0.0, 0.0);
+    assert!((o.distance(&p) - 0.001).abs() < 1e-15);
+    // The grown box keeps its corners: 17 mm out on every axis is on its surface.
+    assert!(o.distance(&Vector3::repeat(0.017)).abs() < 1e-15);
+    o.sphere_mode = SphereMode::Ball;
+    assert_eq!(o.collides(&placed), Some((0, 0)));
+    assert!((o.distance(&Vector3::repeat(0.017)) - (0.017 * 3f64.sqrt() - 0.017)).abs() < 1e-15);
+    o.margin = 0.0;
+    assert_eq!(o.collides(&placed), None);
+    assert!((o.distance(&p) - 0.003).abs() < 1e-15);
+    o.sphere_mode = SphereMode::Aabb;
+    assert_eq!(o.collides(&placed), None);
+    // Boxes grow too.
+    let boxed = Obstacles {
+        items: vec![Obstacle::Box(Aabb::from_center_size(
+            Vector3::zeros(),
+            Vector3::repeat(0.03),
+        ))],
+        sphere_mode: SphereMode::Aabb,
+        margin: 0.002,
+    };
+    assert_eq!(boxed.collides(&placed), Some((0, 0)));
+    assert!((boxed.distance(&p) - 0.001).abs() < 1e-15);
 }

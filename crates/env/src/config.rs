@@ -19,6 +19,8 @@
 //!                               # intermediate samples of each step's joint motion
 //! normalize_observations = false  # positions and goals to [-1, 1] over the Search box
 //! sphere_mode = "aabb"          # obstacle sphere checked as its AABB (thesis) | "ball" (exact)
+//! obstacle_margin = 0.002       # (m) added on every side of the obstacle: PyBullet's getAABB
+//!                               # of the thesis's convex sphere mesh (measured, pybullet 3.2.7)
 //! [environment.ik]
 //! preset = "thesis"             # "thesis": 5 waypoints, E < 1e-30 | "fast": 1 waypoint, E < 1e-20
 //! # any of these override the preset:
@@ -219,6 +221,11 @@ pub struct EnvConfig {
     pub normalize_observations: bool,
     /// How the obstacle sphere is checked (its AABB, as the thesis).
     pub sphere_mode: SphereMode,
+    /// Clearance added on every side of the obstacle (m) (0.002): the thesis checks the
+    /// AABB PyBullet's `getAABB` gives for its sphere, a convex mesh, and that box is the
+    /// mesh's bounds plus 2 mm per side at every scale (measured with pybullet 3.2.7:
+    /// `results/pybullet-check/`). 0: the bare sphere or its bare AABB.
+    pub obstacle_margin: f64,
 }
 
 impl Default for EnvConfig {
@@ -238,6 +245,7 @@ impl Default for EnvConfig {
             swept_samples: 0,
             normalize_observations: false,
             sphere_mode: SphereMode::Aabb,
+            obstacle_margin: 0.002,
         }
     }
 }
@@ -312,6 +320,12 @@ impl EnvConfig {
             return bad(
                 "success_distance",
                 format!("a finite distance >= 0 [m], got {}", self.success_distance),
+            );
+        }
+        if !non_negative(self.obstacle_margin) {
+            return bad(
+                "obstacle_margin",
+                format!("a finite margin >= 0 [m], got {}", self.obstacle_margin),
             );
         }
         if !positive(self.step_duration) {

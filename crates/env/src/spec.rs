@@ -75,6 +75,7 @@ impl EnvSpec {
         let obstacles = Obstacles {
             items: task.obstacle.into_iter().collect(),
             sphere_mode: config.sphere_mode,
+            margin: config.obstacle_margin,
         };
         let sweep = sweep_fractions(config.profile, config.step_duration, config.swept_samples);
         let (pos_offset, pos_scale, vel_scale) = if config.normalize_observations {

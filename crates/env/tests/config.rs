@@ -27,6 +27,7 @@ fn defaults_are_the_thesis_code() {
     assert!(!c.normalize_observations);
     assert_eq!(c.sphere_mode, SphereMode::Aabb);
     assert_eq!(c.velocity, VelocityObservation::Final);
+    assert_eq!(c.obstacle_margin, 0.002);
     let o = c.ik.options();
     assert_eq!(o.ik.method, armgym_kinematics::IkMethod::LevenbergMarquardt);
     assert_eq!(o.ik.waypoints, 5);
@@ -86,6 +87,10 @@ fn toml_keys_override_and_unknown_keys_are_errors() {
         ),
         ("[ik]\nwaypoints = 0", &["x.toml", "ik.waypoints"]),
         ("swept_samples = 100000", &["x.toml", "swept_samples"]),
+        (
+            "obstacle_margin = -0.001",
+            &["x.toml", "obstacle_margin", ">= 0"],
+        ),
     ] {
         match EnvConfig::parse(text, Path::new("x.toml")) {
             Ok(c) => panic!("accepted {text:?}: {c:?}"),
@@ -191,4 +196,40 @@ fn experiments_ignore_agent_sections_and_reject_other_keys() {
     let exp = Experiment::parse(&text, &dir.join("x.toml")).unwrap_or_else(|e| panic!("{e}"));
     let m = exp.spec().map(|_| ()).unwrap_err().to_string();
     assert!(m.contains("e7") && m.contains("e1, e2"), "{m}");
+}
+
+/// The E2 obstacle is checked grown by `obstacle_margin` per side: UR3's sphere (radius
+/// 0.015 m, THESIS_CODE §1.6) as the 0.034 m box PyBullet's `getAABB` gives it by default, as
+/// its bare 0.030 m box with margin 0, and as a ball of 0.017 m in ball mode.
+#[test]
+fn the_obstacle_grows_by_the_margin() {
+    let default = spec("ur3", EnvConfig::for_task("e2"));
+    let o = default.obstacles();
+    assert_eq!((o.items.len(), o.margin), (1, 0.002));
+    let c = o.items[0].aabb().center();
+    let along = |d: f64| c + nalgebra::Vector3::new(d, 0.0, 0.0);
+    let diagonal = |d: f64| c + nalgebra::Vector3::repeat(d);
+    assert!((o.distance(&along(0.0165)) + 0.0005).abs() < 1e-12);
+    assert!((o.distance(&along(0.020)) - 0.003).abs() < 1e-12);
+    // A box: the corner is 0.017 out along every axis.
+    assert!(o.distance(&diagonal(0.0169)) < 0.0);
+    let bare = spec(
+        "ur3",
+        EnvConfig {
+            obstacle_margin: 0.0,
+            ..EnvConfig::for_task("e2")
+        },
+    );
+    assert!((bare.obstacles().distance(&along(0.0165)) - 0.0015).abs() < 1e-12);
+    let ball = spec(
+        "ur3",
+        EnvConfig {
+            sphere_mode: SphereMode::Ball,
+            ..EnvConfig::for_task("e2")
+        },
+    );
+    let b = ball.obstacles();
+    assert!((b.distance(&along(0.0165)) + 0.0005).abs() < 1e-12);
+    let r = 0.0169 * 3f64.sqrt();
+    assert!((b.distance(&diagonal(0.0169)) - (r - 0.017)).abs() < 1e-12);
 }
