@@ -2,7 +2,7 @@
 
 use crate::{obb_aabb_intersects, obb_ball_intersects, Aabb, CollisionError, PlacedBoxes};
 use nalgebra::Vector3;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// One obstacle.
@@ -32,7 +32,7 @@ impl Obstacle {
 }
 
 /// How spheres are checked.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum SphereMode {
     /// As their axis-aligned bounding box, as the thesis does (PyBullet's `getAABB`).

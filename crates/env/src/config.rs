@@ -34,11 +34,11 @@
 use crate::EnvError;
 use armgym_collision::{InformedIkOptions, SphereMode};
 use armgym_kinematics::IkOptions;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// Reward function of the task.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum RewardKind {
     /// E1, thesis Eq. 5.3: `R = −‖p − p_d‖`.
@@ -62,7 +62,7 @@ impl RewardKind {
 /// Both are rest-to-rest and move every joint along the same straight line in joint space;
 /// they differ only in timing, which matters for the swept collision samples (taken at equal
 /// times). The end configuration, and so the observation, is the same.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum JointProfile {
     /// Quintic polynomial, zero boundary velocity and acceleration: the training runs.
@@ -78,7 +78,7 @@ pub enum JointProfile {
 /// position-controlled motion along a quintic that ends at rest (its last 1 ms sample moves
 /// about 0.3 % of the step), so what its agents saw was close to zero; a kinematic model has
 /// no controller residual and gives exactly zero.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum VelocityObservation {
     /// `J_P·θ̇` at the end of the step: both profiles end at rest, so always zero (the
@@ -92,7 +92,7 @@ pub enum VelocityObservation {
 }
 
 /// Named IK settings.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum IkPreset {
     /// The thesis's: Levenberg–Marquardt, 5 waypoints, 100 iterations each, E < 1e-30,
@@ -132,21 +132,26 @@ impl IkPreset {
 }
 
 /// IK settings of a step: a preset, with any field overriding it.
-#[derive(Clone, Debug, PartialEq, Default, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct IkConfig {
     /// The starting point (default [`IkPreset::Thesis`]).
     pub preset: IkPreset,
     /// Waypoints including the start (thesis 5).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub waypoints: Option<usize>,
     /// Most LM updates per waypoint (thesis 100).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub max_iterations: Option<usize>,
     /// Converged when E = ½‖e‖² is below this (thesis 1e-30).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub tolerance: Option<f64>,
     /// Singular when the smallest singular value of J is below this (thesis 1e-10; 0 switches
     /// the test off).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub singular_threshold: Option<f64>,
     /// Sugihara's damping bias w̃ (thesis 1e-4).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub damping_bias: Option<f64>,
 }
 
@@ -156,6 +161,20 @@ impl IkConfig {
         IkConfig {
             preset,
             ..IkConfig::default()
+        }
+    }
+
+    /// The same settings with every override written out (the preset's value where none was
+    /// given): what a run records, so that it reads the same if a preset changes.
+    pub fn explicit(&self) -> IkConfig {
+        let o = self.options();
+        IkConfig {
+            preset: self.preset,
+            waypoints: Some(o.ik.waypoints),
+            max_iterations: Some(o.ik.max_iterations),
+            tolerance: Some(o.ik.tolerance),
+            singular_threshold: Some(o.singular_threshold),
+            damping_bias: Some(o.ik.damping_bias),
         }
     }
 
@@ -186,7 +205,7 @@ pub const MAX_SWEPT_SAMPLES: usize = 1000;
 
 /// Configuration of a reach environment; see the module docs for the TOML form. `Default` is
 /// the thesis's code with task `e1`.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EnvConfig {
     /// Task name: a `[tasks.NAME]` of the robot file (default `"e1"`).
@@ -196,6 +215,7 @@ pub struct EnvConfig {
     /// Steps after which an episode is truncated (100).
     pub max_steps: u32,
     /// Reward; `None`: E2 when the task has an obstacle, else E1.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub reward: Option<RewardKind>,
     /// γ_O of the E2 reward (0.01).
     pub obstacle_penalty: f64,
@@ -251,6 +271,16 @@ impl Default for EnvConfig {
 }
 
 impl EnvConfig {
+    /// The same configuration with the IK settings written out ([`IkConfig::explicit`]):
+    /// serialised, every key of the `[environment]` section is present but `reward` when it
+    /// follows the task.
+    pub fn explicit(&self) -> EnvConfig {
+        EnvConfig {
+            ik: self.ik.explicit(),
+            ..self.clone()
+        }
+    }
+
     /// The defaults with another task.
     pub fn for_task(task: &str) -> EnvConfig {
         EnvConfig {

@@ -27,25 +27,80 @@ pub struct Resolved {
 
 /// Resolves an experiment document read from `file` (which anchors a relative robot path).
 ///
+/// The resolved document is the experiment written out in full: the robot file as found,
+/// every key of `[environment]` (IK settings included; `reward` only when given, else it
+/// follows the task), of `[agent]` (the algorithm's every setting, and `her` when configured)
+/// and of `[training]` and `[logging]` — so a run's `config.toml` reads the same after a
+/// default changes. Resolving a resolved document gives it back unchanged.
+///
 /// # Errors
 /// A message naming the file and the bad key.
-pub fn resolve(mut document: toml::Table, file: &Path) -> Result<Resolved, String> {
+pub fn resolve(document: toml::Table, file: &Path) -> Result<Resolved, String> {
     let text = toml::to_string(&document).map_err(|e| e.to_string())?;
     let experiment = Experiment::parse(&text, file).map_err(|e| e.to_string())?;
-    // Record the robot file as found, so `config.toml` in a run directory resolves it too.
-    if let Some(toml::Value::Table(robot)) = document.get_mut("robot") {
-        robot.insert(
-            "file".into(),
-            toml::Value::String(experiment.robot_file.display().to_string()),
-        );
-    }
     let run = RunConfig::from_sections(&experiment.agent_sections)
         .map_err(|e| format!("{}: {e}", file.display()))?;
+    let preset = document
+        .get("agent")
+        .and_then(|a| a.get("preset"))
+        .cloned()
+        .unwrap_or_else(|| toml::Value::String("thesis".into()));
+    let document = explicit_document(&experiment, &run, preset).map_err(|e| {
+        format!(
+            "{}: cannot write the resolved configuration: {e}",
+            file.display()
+        )
+    })?;
     Ok(Resolved {
         document,
         experiment,
         run,
     })
+}
+
+fn table<T: serde::Serialize>(value: &T) -> Result<toml::Table, String> {
+    match toml::Value::try_from(value).map_err(|e| e.to_string())? {
+        toml::Value::Table(t) => Ok(t),
+        other => Err(format!("expected a table, got {other}")),
+    }
+}
+
+/// [`resolve`]'s document: every section written out from the parsed values.
+fn explicit_document(
+    experiment: &Experiment,
+    run: &RunConfig,
+    preset: toml::Value,
+) -> Result<toml::Table, String> {
+    use crate::schema::AlgorithmConfig;
+    let mut agent = match &run.algorithm {
+        AlgorithmConfig::Td3(c) => table(c)?,
+        AlgorithmConfig::Ddpg(c) => table(c)?,
+        AlgorithmConfig::Sac(c) => table(c)?,
+    };
+    agent.insert(
+        "algorithm".into(),
+        toml::Value::String(run.algorithm.name().into()),
+    );
+    agent.insert("preset".into(), preset);
+    if let Some(her) = &run.her {
+        agent.insert("her".into(), toml::Value::Table(table(her)?));
+    }
+    let mut robot = toml::Table::new();
+    // The robot file as found, so `config.toml` in a run directory resolves it too.
+    robot.insert(
+        "file".into(),
+        toml::Value::String(experiment.robot_file.display().to_string()),
+    );
+    let mut doc = toml::Table::new();
+    doc.insert("robot".into(), toml::Value::Table(robot));
+    doc.insert(
+        "environment".into(),
+        toml::Value::Table(table(&experiment.environment.explicit())?),
+    );
+    doc.insert("agent".into(), toml::Value::Table(agent));
+    doc.insert("training".into(), toml::Value::Table(table(&run.training)?));
+    doc.insert("logging".into(), toml::Value::Table(table(&run.logging)?));
+    Ok(doc)
 }
 
 /// The environment definition of a resolved experiment.

@@ -22,6 +22,79 @@ fn load(name: &str, sets: &[String]) -> Resolved {
     run::resolve(doc, &file).unwrap()
 }
 
+/// The resolved document (a run's `config.toml`) has every key written out, and reading it
+/// back, as text, gives the same configuration and the same document.
+fn assert_written_out(r: &Resolved, path: &Path) {
+    let name = path.display();
+    let doc = &r.document;
+    let env = doc["environment"].as_table().unwrap();
+    for key in [
+        "task",
+        "step_size",
+        "max_steps",
+        "obstacle_penalty",
+        "success_distance",
+        "terminate_on_success",
+        "profile",
+        "step_duration",
+        "velocity",
+        "swept_samples",
+        "normalize_observations",
+        "sphere_mode",
+        "obstacle_margin",
+    ] {
+        assert!(env.contains_key(key), "{name}: environment.{key}");
+    }
+    let ik = env["ik"].as_table().unwrap();
+    for key in [
+        "preset",
+        "waypoints",
+        "max_iterations",
+        "tolerance",
+        "singular_threshold",
+        "damping_bias",
+    ] {
+        assert!(ik.contains_key(key), "{name}: environment.ik.{key}");
+    }
+    let agent = doc["agent"].as_table().unwrap();
+    for key in [
+        "algorithm",
+        "preset",
+        "learning_rate",
+        "gamma",
+        "batch_size",
+        "tau",
+        "learning_starts",
+        "buffer_size",
+        "net_arch",
+        "train_freq",
+        "gradient_steps",
+    ] {
+        assert!(agent.contains_key(key), "{name}: agent.{key}");
+    }
+    for key in ["total_timesteps", "seed", "threads", "eval_every"] {
+        assert!(doc["training"].get(key).is_some(), "{name}: training.{key}");
+    }
+    for key in ["dir", "tensorboard", "csv"] {
+        assert!(doc["logging"].get(key).is_some(), "{name}: logging.{key}");
+    }
+    let text = toml::to_string(doc).unwrap();
+    let again = run::resolve(toml::from_str(&text).unwrap(), path)
+        .unwrap_or_else(|e| panic!("{name}: the written document: {e}"));
+    assert_eq!(&again.document, doc, "{name}");
+    assert_eq!(again.run, r.run, "{name}");
+    assert_eq!(
+        again.experiment.environment.explicit(),
+        r.experiment.environment.explicit(),
+        "{name}"
+    );
+    assert_eq!(
+        again.experiment.environment.ik.options(),
+        r.experiment.environment.ik.options(),
+        "{name}"
+    );
+}
+
 #[test]
 fn every_experiment_file_resolves() {
     let mut n = 0;
@@ -32,6 +105,7 @@ fn every_experiment_file_resolves() {
                 toml::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
             let r = run::resolve(doc, &path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             run::env_spec(&r).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            assert_written_out(&r, &path);
             n += 1;
         }
     }
