@@ -454,8 +454,9 @@ fn committed_runs_pass_the_prediction_test() {
 /// thesis's way) at or below its bound — the thesis's figure except on the IRB 14000 R, where
 /// the trained actor measured 0.00292 m against the thesis's 0.00284 and the bound is ours
 /// (results/README.md says so). Measured trained / target: Epson 0.00282 / 0.0017, IRB 120
-/// 0.00256 / 0.0025, IRB 14000 L 0.00235 / 0.0019, IRB 14000 R 0.00292 / 0.0016.
-const OTHER_ROBOT_RUNS: [(&str, f64, f64); 4] = [
+/// 0.00256 / 0.0025, IRB 14000 L 0.00235 / 0.0019, IRB 14000 R 0.00292 / 0.0016, IRB 120 on
+/// its linear axis 0.0049 / 0.0019.
+const OTHER_ROBOT_RUNS: [(&str, f64, f64); 5] = [
     ("results/other-robots/epson-ls3-td3-e1", 0.00303, 0.00303),
     ("results/other-robots/irb120-td3-e1", 0.00559, 0.00559),
     (
@@ -467,6 +468,11 @@ const OTHER_ROBOT_RUNS: [(&str, f64, f64); 4] = [
         "results/other-robots/irb14000-right-td3-e1",
         0.0031,
         0.00284,
+    ),
+    (
+        "results/other-robots/irb120-linear-td3-e1",
+        0.00615,
+        0.00615,
     ),
 ];
 
