@@ -493,6 +493,75 @@ fn other_robot_runs_pass_the_prediction_test() {
     }
 }
 
+/// The other robots' committed 100 000-step DDPG E2 runs (`results/other-robots/*-ddpg-e2`):
+/// (run, the least success rate of either actor, the bound on the trained actor's and on the
+/// target actor's mean absolute position error, the thesis's figure, THESIS_CODE §2.3). The
+/// bounds are the thesis's figures where ours meet them, else our measured figure with a
+/// little room (results/README.md says which). The least success rate is 1.0 except on the
+/// IRB 14000 L, where the straight line itself ends on the obstacle's box for 5 of these 100
+/// targets (36 of 1 000) and the actors reach 0.97 and 0.94. Measured (trained / target
+/// actor): Epson 0.00300 / 0.00185, IRB 14000 L 0.00372 / 0.00214, IRB 14000 R 0.00340 /
+/// 0.00230, IRB 120 0.00323 / 0.00217, IRB 120 on its linear axis 0.00427 /
+/// 0.00231.
+const OTHER_ROBOT_E2_RUNS: [(&str, f64, f64, f64, f64); 5] = [
+    (
+        "results/other-robots/epson-ls3-ddpg-e2",
+        1.0,
+        0.0032,
+        0.00276,
+        0.00276,
+    ),
+    (
+        "results/other-robots/irb14000-left-ddpg-e2",
+        0.93,
+        0.00406,
+        0.00406,
+        0.00406,
+    ),
+    (
+        "results/other-robots/irb14000-right-ddpg-e2",
+        1.0,
+        0.0036,
+        0.0033,
+        0.0033,
+    ),
+    (
+        "results/other-robots/irb120-ddpg-e2",
+        1.0,
+        0.0035,
+        0.00234,
+        0.00234,
+    ),
+    (
+        "results/other-robots/irb120-linear-ddpg-e2",
+        1.0,
+        0.00652,
+        0.00652,
+        0.00652,
+    ),
+];
+
+#[test]
+fn other_robot_e2_runs_pass_the_prediction_test() {
+    for (run, least, bound, target_bound, thesis) in OTHER_ROBOT_E2_RUNS {
+        for (extra, bound) in [(&[][..], bound), (&["--actor", "target"][..], target_bound)] {
+            let j = eval_json(run, &root().join(run), extra);
+            let success = j["success_rate"].as_f64().expect("success rate");
+            assert!(success >= least, "{run} {extra:?}: {j}");
+            let line = j["straight_line"]["success_rate"].as_f64().expect("line");
+            if success == 1.0 && line == 1.0 {
+                assert_straight(run, &j);
+            }
+            let ape = j["mean_abs_position_error"].as_f64().expect("APE");
+            assert!(
+                ape <= bound,
+                "{run} {extra:?}: mean absolute position error {ape} above {bound} (thesis \
+                 {thesis})"
+            );
+        }
+    }
+}
+
 /// A run whose policy folder predates target actors (`actor.bpk` alone) still evaluates with
 /// its trained actor, and asking for the target actor says what is missing, naming the file.
 #[test]
