@@ -479,17 +479,28 @@ const OTHER_ROBOT_RUNS: [(&str, f64, f64); 5] = [
 #[test]
 fn other_robot_runs_pass_the_prediction_test() {
     for (run, bound, thesis) in OTHER_ROBOT_RUNS {
-        for (extra, bound) in [(&[][..], bound), (&["--actor", "target"][..], thesis)] {
-            let j = eval_json(run, &root().join(run), extra);
-            assert_eq!(j["success_rate"], 1.0, "{run} {extra:?}: {j}");
+        check_run(run, 1.0, bound, thesis, thesis);
+    }
+}
+
+/// The prediction test of one committed run with either actor: success at least `least`;
+/// where that is 1.0, the straight line reaches every target too and reward and length are
+/// held to it ([`assert_straight`]); the trained
+/// actor's mean absolute position error at most `bound`, the target actor's at most
+/// `target_bound`.
+fn check_run(run: &str, least: f64, bound: f64, target_bound: f64, thesis: f64) {
+    for (extra, bound) in [(&[][..], bound), (&["--actor", "target"][..], target_bound)] {
+        let j = eval_json(run, &root().join(run), extra);
+        let success = j["success_rate"].as_f64().expect("success rate");
+        assert!(success >= least, "{run} {extra:?}: {j}");
+        if least == 1.0 {
             assert_straight(run, &j);
-            let ape = j["mean_abs_position_error"].as_f64().expect("APE");
-            assert!(
-                ape <= bound,
-                "{run} {extra:?}: mean absolute position error {ape} above {bound} (thesis \
-                 {thesis})"
-            );
         }
+        let ape = j["mean_abs_position_error"].as_f64().expect("APE");
+        assert!(
+            ape <= bound,
+            "{run} {extra:?}: mean absolute position error {ape} above {bound} (thesis {thesis})"
+        );
     }
 }
 
@@ -544,21 +555,7 @@ const OTHER_ROBOT_E2_RUNS: [(&str, f64, f64, f64, f64); 5] = [
 #[test]
 fn other_robot_e2_runs_pass_the_prediction_test() {
     for (run, least, bound, target_bound, thesis) in OTHER_ROBOT_E2_RUNS {
-        for (extra, bound) in [(&[][..], bound), (&["--actor", "target"][..], target_bound)] {
-            let j = eval_json(run, &root().join(run), extra);
-            let success = j["success_rate"].as_f64().expect("success rate");
-            assert!(success >= least, "{run} {extra:?}: {j}");
-            let line = j["straight_line"]["success_rate"].as_f64().expect("line");
-            if success == 1.0 && line == 1.0 {
-                assert_straight(run, &j);
-            }
-            let ape = j["mean_abs_position_error"].as_f64().expect("APE");
-            assert!(
-                ape <= bound,
-                "{run} {extra:?}: mean absolute position error {ape} above {bound} (thesis \
-                 {thesis})"
-            );
-        }
+        check_run(run, least, bound, target_bound, thesis);
     }
 }
 
