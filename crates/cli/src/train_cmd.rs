@@ -105,6 +105,18 @@ pub fn run(args: &TrainArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         crate::files::write_atomic(&run_dir.join("config.toml"), text.as_bytes())?;
     }
     eprintln!("armgym train: run directory {}", run_dir.display());
+    if args.resume.is_some() {
+        if let Some(c) = armgym_rl::trainer::latest_checkpoint(&run_dir) {
+            if !c.join("replay.bin").is_file() {
+                eprintln!(
+                    "armgym train: note: {} holds no replay buffer (training.save_replay = false): \
+                     the buffer starts empty and the environments start new episodes, so this \
+                     is not the run an uninterrupted one would have been",
+                    c.display()
+                );
+            }
+        }
+    }
     let summary =
         run::train(&resolved, &run_dir, args.resume.is_some(), true).map_err(run_error)?;
     let mut json = serde_json::to_value(&summary)?;

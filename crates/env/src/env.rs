@@ -9,8 +9,8 @@ use armgym_collision::{
 };
 use armgym_kinematics::{fk, link_frames_into, JointVector, Pose};
 use nalgebra::{Translation3, Vector3};
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 use std::sync::Arc;
 
 /// Why an episode ended (or, for [`StepInfo::truncation`], why a step truncated it).
@@ -125,19 +125,24 @@ pub struct EnvState {
     pub(crate) goal: Vector3<f64>,
     pub(crate) steps: u32,
     pub(crate) ret: f64,
-    pub(crate) rng: StdRng,
+    pub(crate) rng: EnvRng,
     pub(crate) scratch: CollisionScratch,
 }
 
-/// The random stream of environment `index` of a batch seeded with `seed`: ChaCha12 (rand's
-/// `StdRng`) keyed by both, so streams are independent and do not depend on how environments
-/// are spread over threads.
-pub fn env_rng(seed: u64, index: u64) -> StdRng {
+/// The random stream of one environment: ChaCha12, the algorithm of rand 0.9's `StdRng`
+/// (which it used before; the streams are identical), named directly so that its position can
+/// be saved in a checkpoint and the stream does not change with a `rand` release.
+pub type EnvRng = ChaCha12Rng;
+
+/// The random stream of environment `index` of a batch seeded with `seed`: ChaCha12 keyed by
+/// both, so streams are independent and do not depend on how environments are spread over
+/// threads.
+pub fn env_rng(seed: u64, index: u64) -> EnvRng {
     let mut key = [0u8; 32];
     key[..8].copy_from_slice(&seed.to_le_bytes());
     key[8..16].copy_from_slice(&index.to_le_bytes());
     key[16..24].copy_from_slice(b"armgymE1");
-    StdRng::from_seed(key)
+    EnvRng::from_seed(key)
 }
 
 /// Result of one step, before autoreset.
@@ -151,7 +156,7 @@ pub(crate) struct Outcome {
 
 impl EnvState {
     /// A state at the task's home with target at the origin, to be reset.
-    pub(crate) fn new(spec: &EnvSpec, rng: StdRng) -> EnvState {
+    pub(crate) fn new(spec: &EnvSpec, rng: EnvRng) -> EnvState {
         EnvState {
             q: spec.task().home,
             p: spec.home_position(),

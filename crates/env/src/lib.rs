@@ -42,6 +42,8 @@
 //!   the batch reward for hindsight relabelling.
 //! - [`Env`]: one copy with an explicit reset; [`VecEnv`]: N copies stepped in parallel with
 //!   autoreset into caller-owned buffers ([`StepOut`], [`StepBatch`]).
+//! - [`EnvSnapshot`]: one copy's state as data ([`VecEnv::snapshot`], [`VecEnv::restore`]),
+//!   for checkpoints that continue running episodes exactly.
 //! - [`policy`]: the proportional controller and random actions.
 
 pub mod config;
@@ -49,14 +51,16 @@ mod env;
 mod error;
 pub mod experiment;
 pub mod policy;
+mod snapshot;
 mod spec;
 pub mod task;
 mod vec_env;
 
 pub use config::{EnvConfig, IkConfig, IkPreset, JointProfile, RewardKind, VelocityObservation};
-pub use env::{env_rng, EndReason, Env, Step, StepInfo};
+pub use env::{env_rng, EndReason, Env, EnvRng, Step, StepInfo};
 pub use error::EnvError;
 pub use experiment::Experiment;
+pub use snapshot::{EnvSnapshot, StreamState};
 pub use spec::EnvSpec;
 pub use task::{load_robot_with_tasks, Task};
 pub use vec_env::{StepBatch, StepOut, VecEnv, CHUNK};

@@ -1,6 +1,7 @@
 //! N environments stepped together in parallel, with autoreset.
 
 use crate::env::{env_rng, EnvState, StepInfo};
+use crate::snapshot::EnvSnapshot;
 use crate::spec::{check_len, EnvSpec};
 use crate::{EnvError, ACTION_LEN, OBS_LEN};
 use rayon::prelude::*;
@@ -210,6 +211,28 @@ impl VecEnv {
                     info[k] = o.info;
                 }
             });
+        Ok(())
+    }
+
+    /// Every environment's state as data, for a checkpoint (see [`EnvSnapshot`]).
+    pub fn snapshot(&self) -> Vec<EnvSnapshot> {
+        self.states.iter().map(EnvSnapshot::of).collect()
+    }
+
+    /// Puts every environment back into the state `snapshots` describe (one per environment,
+    /// in order), so that stepping continues exactly as from the saved batch. Nothing changes
+    /// when an error is returned.
+    ///
+    /// # Errors
+    /// [`EnvError::Buffer`] when the number of snapshots or a snapshot's joint count is wrong;
+    /// [`EnvError::Invalid`] when a saved value is not finite.
+    pub fn restore(&mut self, snapshots: &[EnvSnapshot]) -> Result<(), EnvError> {
+        check_len("snapshots", snapshots.len(), self.len())?;
+        let mut states = self.states.clone();
+        for (s, snap) in states.iter_mut().zip(snapshots) {
+            snap.write_into(&self.spec, s)?;
+        }
+        self.states = states;
         Ok(())
     }
 

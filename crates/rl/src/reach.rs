@@ -8,8 +8,11 @@
 
 use std::sync::Arc;
 
-use armgym_env::{StepBatch, StepInfo, ACHIEVED_GOAL, ACTION_LEN, DESIRED_GOAL, GOAL_LEN, OBS_LEN};
+use armgym_env::{
+    EnvSnapshot, StepBatch, StepInfo, ACHIEVED_GOAL, ACTION_LEN, DESIRED_GOAL, GOAL_LEN, OBS_LEN,
+};
 
+use crate::error::{Result, RlError};
 use crate::vec_env::{EnvSpec, GoalObs, StepBuffers, VecEnv};
 
 /// Length of the `observation` part (position and velocity).
@@ -114,6 +117,27 @@ impl VecEnv for ReachVecEnv {
         self.spec
             .compute_reward(achieved, desired, out)
             .expect("compute_reward: rows of 3 values, one reward each");
+    }
+
+    fn save_state(&self) -> Option<serde_json::Value> {
+        serde_json::to_value(self.inner.snapshot()).ok()
+    }
+
+    fn restore_state(&mut self, state: &serde_json::Value, obs: &mut GoalObs) -> Result<()> {
+        let bad = |message: String| RlError::Record {
+            path: "<environment state>".into(),
+            message,
+        };
+        let snapshots: Vec<EnvSnapshot> =
+            serde_json::from_value(state.clone()).map_err(|e| bad(e.to_string()))?;
+        self.inner
+            .restore(&snapshots)
+            .map_err(|e| bad(e.to_string()))?;
+        self.inner
+            .observe(&mut self.obs_rows)
+            .expect("buffers sized for the environment");
+        split_rows(&self.obs_rows, obs);
+        Ok(())
     }
 }
 

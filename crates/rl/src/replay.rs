@@ -74,7 +74,8 @@ impl Batch {
     }
 }
 
-const REPLAY_MAGIC: &[u8; 8] = b"ARMGYMR1";
+/// Format 2: only the filled rows are stored (format 1 stored the whole capacity).
+const REPLAY_MAGIC: &[u8; 8] = b"ARMGYMR2";
 
 /// Preallocated replay storage for N interleaved environments.
 #[derive(Clone, Debug)]
@@ -320,11 +321,13 @@ impl ReplayBuffer {
         out.goal_source[b] = None;
     }
 
-    /// Writes the whole buffer (contents, position, episode bookkeeping) to `path` in a
+    /// Writes the buffer (the filled rows, position, episode bookkeeping) to `path` in a
     /// little-endian binary format, atomically, so a resumed run samples exactly what the
-    /// interrupted one would have.
+    /// interrupted one would have. Rows never written are not stored: a buffer of 10⁶
+    /// transitions saved after 10⁵ steps takes a tenth of its full size.
     pub fn save(&self, path: &std::path::Path) -> Result<()> {
-        let mut out = Vec::with_capacity(64 + self.byte_len());
+        let rows = self.filled_rows();
+        let mut out = Vec::with_capacity(64 + self.byte_len(rows));
         out.extend_from_slice(REPLAY_MAGIC);
         let header = [
             self.spec.num_envs,
@@ -338,20 +341,20 @@ impl ReplayBuffer {
         for v in header {
             out.extend_from_slice(&(v as u64).to_le_bytes());
         }
+        let capacity = self.capacity();
         for array in self.float_arrays() {
-            for v in array {
+            let width = array.len() / capacity;
+            for v in &array[..rows * width] {
                 out.extend_from_slice(&v.to_le_bytes());
             }
         }
         for array in [&self.terminated, &self.truncated] {
-            out.extend(array.iter().map(|&b| u8::from(b)));
+            out.extend(array[..rows].iter().map(|&b| u8::from(b)));
         }
-        for array in [
-            &self.ep_start,
-            &self.ep_length,
-            &self.current_start,
-            &self.current_len,
-        ] {
+        for array in [&self.ep_start[..rows], &self.ep_length[..rows]]
+            .into_iter()
+            .chain([&self.current_start[..], &self.current_len[..]])
+        {
             for &v in array {
                 out.extend_from_slice(&(v as u64).to_le_bytes());
             }
@@ -369,6 +372,11 @@ impl ReplayBuffer {
             path: path.to_path_buf(),
             message: format!("not a replay buffer file ({what})"),
         };
+        if bytes.starts_with(b"ARMGYMR1") {
+            return Err(bad(
+                "format 1, written by an older armgym; this one reads format 2",
+            ));
+        }
         if bytes.len() < 8 + 7 * 8 || &bytes[..8] != REPLAY_MAGIC {
             return Err(bad("header"));
         }
@@ -390,28 +398,38 @@ impl ReplayBuffer {
         if buffer.positions != positions || h[5] >= positions.max(1) || h[6] > 1 {
             return Err(bad("sizes"));
         }
-        if bytes.len() != 8 + 7 * 8 + buffer.byte_len() {
-            return Err(bad("length"));
-        }
         buffer.pos = h[5];
         buffer.full = h[6] == 1;
+        let rows = buffer.filled_rows();
+        if bytes.len() != 8 + 7 * 8 + buffer.byte_len(rows) {
+            return Err(bad("length"));
+        }
+        let capacity = buffer.capacity();
         for array in buffer.float_arrays_mut() {
-            for v in array.iter_mut() {
+            let width = array.len() / capacity;
+            for v in array[..rows * width].iter_mut() {
                 *v = f32::from_le_bytes(bytes[at..at + 4].try_into().expect("4 bytes"));
                 at += 4;
             }
         }
         for array in [&mut buffer.terminated, &mut buffer.truncated] {
-            for v in array.iter_mut() {
+            for v in array[..rows].iter_mut() {
                 *v = bytes[at] != 0;
                 at += 1;
             }
         }
+        let Self {
+            ep_start,
+            ep_length,
+            current_start,
+            current_len,
+            ..
+        } = &mut buffer;
         for array in [
-            &mut buffer.ep_start,
-            &mut buffer.ep_length,
-            &mut buffer.current_start,
-            &mut buffer.current_len,
+            &mut ep_start[..rows],
+            &mut ep_length[..rows],
+            &mut current_start[..],
+            &mut current_len[..],
         ] {
             for v in array.iter_mut() {
                 *v = u64::from_le_bytes(bytes[at..at + 8].try_into().expect("8 bytes")) as usize;
@@ -447,10 +465,20 @@ impl ReplayBuffer {
         ]
     }
 
-    /// Bytes of the arrays in a saved file.
-    fn byte_len(&self) -> usize {
-        let floats: usize = self.float_arrays().iter().map(|a| a.len()).sum();
-        let rows = self.capacity();
+    /// Rows written so far (all of them once the buffer has wrapped).
+    fn filled_rows(&self) -> usize {
+        let positions = if self.full { self.positions } else { self.pos };
+        positions * self.spec.num_envs
+    }
+
+    /// Bytes of the arrays in a saved file holding `rows` rows.
+    fn byte_len(&self, rows: usize) -> usize {
+        let capacity = self.capacity();
+        let floats: usize = self
+            .float_arrays()
+            .iter()
+            .map(|a| a.len() / capacity * rows)
+            .sum();
         4 * floats + 2 * rows + 8 * (2 * rows + 2 * self.spec.num_envs)
     }
 
@@ -738,9 +766,21 @@ mod tests {
         add_step(&mut buffer, 8, [true, true], [false, false]);
         add_step(&mut loaded, 8, [true, true], [false, false]);
         assert_eq!(format!("{buffer:?}"), format!("{loaded:?}"));
+        // Partly filled: only the rows written are stored, and they load back the same.
+        let mut part = ReplayBuffer::new(spec(), 1000).expect("valid");
+        for t in 0..3 {
+            add_step(&mut part, t, [false, t == 2], [false, false]);
+        }
+        part.save(&path).expect("saved");
+        let size = std::fs::metadata(&path).expect("written").len() as usize;
+        assert_eq!(size, 8 + 7 * 8 + part.byte_len(6));
+        assert!(size < part.byte_len(part.capacity()) / 100);
+        let loaded = ReplayBuffer::load(&path).expect("loaded");
+        std::fs::remove_file(&path).ok();
+        assert_eq!(format!("{part:?}"), format!("{loaded:?}"));
         let garbage =
             std::env::temp_dir().join(format!("armgym-rl-bad-{}.bin", std::process::id()));
-        std::fs::write(&garbage, b"ARMGYMR1 but short").expect("written");
+        std::fs::write(&garbage, b"ARMGYMR2 but short").expect("written");
         assert!(matches!(
             ReplayBuffer::load(&garbage),
             Err(RlError::Record { .. })

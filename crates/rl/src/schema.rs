@@ -18,7 +18,7 @@
 //! threads = 1                # rayon threads: environments and critic heads (0: all cores)
 //! log_interval = 10          # episodes between logged rows (SB3 log_interval)
 //! criterion = 0.98           # success-rate criterion of the summary (default 0.98 E1, 0.80 E2)
-//! save_replay = false        # include the replay buffer in checkpoints
+//! save_replay = true         # replay buffer and running episodes in checkpoints: exact resume
 //! [logging]
 //! dir = "results"
 //! tensorboard = true
@@ -97,7 +97,10 @@ pub struct TrainingConfig {
     pub log_interval: u64,
     /// Success-rate criterion of the summary; default 0.98 for E1, 0.80 for E2.
     pub criterion: Option<f64>,
-    /// Save the replay buffer in every checkpoint. false.
+    /// Save the replay buffer (its filled rows) and the running episodes in every checkpoint,
+    /// so that a resumed run is exactly the uninterrupted one. true. About 130 bytes per stored
+    /// transition of E1/E2 (13 MB after 100 000 steps); false keeps checkpoints small, and a
+    /// resume then starts with an empty buffer and new episodes.
     pub save_replay: bool,
 }
 
@@ -113,7 +116,7 @@ impl Default for TrainingConfig {
             threads: 1,
             log_interval: 10,
             criterion: None,
-            save_replay: false,
+            save_replay: true,
         }
     }
 }

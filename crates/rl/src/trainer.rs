@@ -334,7 +334,28 @@ pub struct TrainerState {
     pub algorithm: String,
     /// Updates done by the agent.
     pub n_updates: u64,
+    /// The mean losses of the last training round (actor, critic, entropy coefficient), which
+    /// the next log rows repeat until the next round (absent in checkpoints written before
+    /// it was kept).
+    #[serde(default)]
+    pub last_losses: (Option<f64>, Option<f64>, Option<f64>),
 }
+
+/// The episodes running at a checkpoint (`env_state.json`, written with the replay buffer):
+/// the environment's own state and each copy's return and length so far. With both, a resumed
+/// run goes on exactly as the uninterrupted one would have.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RunningEpisodes {
+    env: serde_json::Value,
+    returns: Vec<f64>,
+    lengths: Vec<u64>,
+}
+
+/// File names in a checkpoint folder.
+const TRAINER_STATE_FILE: &str = "trainer_state.json";
+const REPLAY_FILE: &str = "replay.bin";
+const ENV_STATE_FILE: &str = "env_state.json";
 
 /// The Burn version this crate is built against.
 pub const BURN_VERSION: &str = "0.22.1";
@@ -377,6 +398,11 @@ pub struct Trainer<'a, E: EpisodeEnv> {
     tb: Option<EventWriter>,
     last_losses: (Option<f64>, Option<f64>, Option<f64>),
     times: TimeBreakdown,
+    /// Return and length so far of each copy's running episode.
+    ep_ret: Vec<f64>,
+    ep_len: Vec<u64>,
+    /// The running episodes of the checkpoint resumed from, restored when training starts.
+    resumed_episodes: Option<(PathBuf, RunningEpisodes)>,
 }
 
 const CSV_HEADER: &str = "time/total_timesteps,time/episodes,time/fps,time/time_elapsed,\
@@ -414,6 +440,12 @@ fn truncate_csv(path: &Path, step: u64) -> Result<(), TrainError> {
 impl<'a, E: EpisodeEnv> Trainer<'a, E> {
     /// A fresh run writing into `run_dir` (created), or with `resume`, a run continuing from
     /// the checkpoint folder `resume` (agent, counters, RNG, logs cut back to its step).
+    ///
+    /// A checkpoint written with `save_replay` also holds the replay buffer and the running
+    /// episodes, and the resumed run is then the uninterrupted one: same transitions, same
+    /// updates, same logs (but for wall times). Without them the replay buffer starts empty
+    /// and the environments are reseeded (new episodes, a stream that depends on the number
+    /// of sessions).
     pub fn new(
         config: TrainerConfig,
         run_dir: &Path,
@@ -425,7 +457,7 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
         std::fs::create_dir_all(run_dir).map_err(io_err(run_dir))?;
         let spec = env.spec();
         let schedule = agent.schedule();
-        let (replay, state) = match resume {
+        let (replay, state, resumed_episodes) = match resume {
             None => (
                 ReplayBuffer::new(spec, schedule.buffer_size)?,
                 TrainerState {
@@ -446,10 +478,12 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
                     armgym_version: env!("CARGO_PKG_VERSION").into(),
                     algorithm: agent.name().into(),
                     n_updates: 0,
+                    last_losses: (None, None, None),
                 },
+                None,
             ),
             Some(ckpt) => {
-                let path = ckpt.join("trainer_state.json");
+                let path = ckpt.join(TRAINER_STATE_FILE);
                 let text = std::fs::read_to_string(&path).map_err(io_err(&path))?;
                 let mut state: TrainerState =
                     serde_json::from_str(&text).map_err(|e| RlError::Record {
@@ -457,17 +491,53 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
                         message: e.to_string(),
                     })?;
                 agent.load(&ckpt.join("agent"))?;
-                let replay_path = ckpt.join("replay.bin");
-                let replay = if replay_path.is_file() {
-                    ReplayBuffer::load(&replay_path)?
+                let replay_path = ckpt.join(REPLAY_FILE);
+                let episodes_path = ckpt.join(ENV_STATE_FILE);
+                let (replay, episodes) = if replay_path.is_file() {
+                    let replay = ReplayBuffer::load(&replay_path)?;
+                    if replay.spec() != spec {
+                        return Err(RlError::Record {
+                            path: replay_path,
+                            message: format!(
+                                "the buffer is for environments {:?}, the run has {spec:?}",
+                                replay.spec()
+                            ),
+                        }
+                        .into());
+                    }
+                    let episodes = if episodes_path.is_file() {
+                        let text = std::fs::read_to_string(&episodes_path)
+                            .map_err(io_err(&episodes_path))?;
+                        let e: RunningEpisodes =
+                            serde_json::from_str(&text).map_err(|e| RlError::Record {
+                                path: episodes_path.clone(),
+                                message: e.to_string(),
+                            })?;
+                        if e.returns.len() != spec.num_envs || e.lengths.len() != spec.num_envs {
+                            return Err(RlError::Record {
+                                path: episodes_path,
+                                message: format!(
+                                    "{} returns and {} lengths for {} environments",
+                                    e.returns.len(),
+                                    e.lengths.len(),
+                                    spec.num_envs
+                                ),
+                            }
+                            .into());
+                        }
+                        Some((episodes_path, e))
+                    } else {
+                        None
+                    };
+                    (replay, episodes)
                 } else {
-                    ReplayBuffer::new(spec, schedule.buffer_size)?
+                    (ReplayBuffer::new(spec, schedule.buffer_size)?, None)
                 };
                 state.session += 1;
                 for f in ["progress.csv", "eval.csv"] {
                     truncate_csv(&run_dir.join(f), state.num_timesteps)?;
                 }
-                (replay, state)
+                (replay, state, episodes)
             }
         };
         let open = |name: &str, header: &str| -> Result<std::fs::File, TrainError> {
@@ -508,12 +578,15 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
             env,
             eval_env,
             replay,
-            state,
             csv,
             eval_csv,
             tb,
-            last_losses: (None, None, None),
+            last_losses: state.last_losses,
+            state,
             times: TimeBreakdown::default(),
+            ep_ret: vec![0.0; spec.num_envs],
+            ep_len: vec![0; spec.num_envs],
+            resumed_episodes,
         })
     }
 
@@ -620,14 +693,24 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
         std::fs::create_dir_all(&agent_dir).map_err(io_err(&agent_dir))?;
         self.agent.save(&agent_dir)?;
         if self.config.save_replay {
-            self.replay.save(&tmp.join("replay.bin"))?;
+            self.replay.save(&tmp.join(REPLAY_FILE))?;
+            if let Some(env) = self.env.save_state() {
+                let episodes = RunningEpisodes {
+                    env,
+                    returns: self.ep_ret.clone(),
+                    lengths: self.ep_len.clone(),
+                };
+                let json = serde_json::to_vec(&episodes).expect("episodes serialise");
+                crate::record::write_atomic(&tmp.join(ENV_STATE_FILE), &json)?;
+            }
         }
         let mut state = self.state.clone();
         state.rng = RngState::of(&self.rng);
         state.n_updates = self.agent.n_updates();
         state.elapsed_before_s = elapsed_now;
+        state.last_losses = self.last_losses;
         let json = serde_json::to_vec_pretty(&state).expect("state serialises");
-        crate::record::write_atomic(&tmp.join("trainer_state.json"), &json)?;
+        crate::record::write_atomic(&tmp.join(TRAINER_STATE_FILE), &json)?;
         let _ = std::fs::remove_dir_all(&fin);
         std::fs::rename(&tmp, &fin).map_err(io_err(&fin))?;
         if let Ok(d) = std::fs::File::open(&root) {
@@ -662,10 +745,24 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
             .seed
             .wrapping_add(self.state.session.wrapping_mul(0x9e37_79b9));
         self.env.reset(Some(env_seed), &mut obs);
+        match self.resumed_episodes.take() {
+            Some((path, e)) => {
+                self.env
+                    .restore_state(&e.env, &mut obs)
+                    .map_err(|err| RlError::Record {
+                        path,
+                        message: err.to_string(),
+                    })?;
+                self.ep_ret = e.returns;
+                self.ep_len = e.lengths;
+            }
+            None => {
+                self.ep_ret.iter_mut().for_each(|r| *r = 0.0);
+                self.ep_len.iter_mut().for_each(|l| *l = 0);
+            }
+        }
         let mut flat = vec![0.0; n * spec.flat_obs_dim()];
         let mut actions = vec![0.0; n * spec.act_dim];
-        let mut cur_ret = vec![0.0f64; n];
-        let mut cur_len = vec![0u64; n];
         let mut batch = Batch::new(schedule.batch_size, spec.flat_obs_dim(), spec.act_dim);
         let start = Instant::now();
         let start_steps = self.state.num_timesteps;
@@ -705,15 +802,15 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
                 steps += 1;
                 let elapsed = start.elapsed().as_secs_f64();
                 for i in 0..n {
-                    cur_ret[i] += f64::from(out.rewards[i]);
-                    cur_len[i] += 1;
+                    self.ep_ret[i] += f64::from(out.rewards[i]);
+                    self.ep_len[i] += 1;
                     if out.done(i) {
                         episodes += 1;
                         let s = &mut self.state;
                         s.episodes += 1;
                         for (q, v) in [
-                            (&mut s.ep_rewards, cur_ret[i]),
-                            (&mut s.ep_lengths, cur_len[i] as f64),
+                            (&mut s.ep_rewards, self.ep_ret[i]),
+                            (&mut s.ep_lengths, self.ep_len[i] as f64),
                         ] {
                             q.push_back(v);
                             if q.len() > 100 {
@@ -724,8 +821,8 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
                         if s.ep_success.len() > 100 {
                             s.ep_success.pop_front();
                         }
-                        cur_ret[i] = 0.0;
-                        cur_len[i] = 0;
+                        self.ep_ret[i] = 0.0;
+                        self.ep_len[i] = 0;
                         if s.episodes.is_multiple_of(self.config.log_interval) {
                             let fps = (s.num_timesteps - start_steps) as f64 / elapsed.max(1e-9);
                             self.log_row(before + elapsed, fps)?;

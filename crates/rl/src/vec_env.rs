@@ -14,6 +14,8 @@
 //! - [`VecEnv::compute_reward`] is the vectorised `GoalEnv.compute_reward(achieved, desired)`
 //!   that hindsight relabelling calls on whole batches.
 
+use crate::error::{Result, RlError};
+
 /// The sizes of a vectorised goal-conditioned environment.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct EnvSpec {
@@ -227,6 +229,27 @@ pub trait VecEnv {
     /// (`B × goal_dim` each, one reward per row into `out`, `B` values). Must equal the reward
     /// `step` returns for the same goals: hindsight relabelling relies on it.
     fn compute_reward(&self, achieved: &[f32], desired: &[f32], out: &mut [f32]);
+
+    /// Every copy's complete state as data, for a checkpoint that continues the running
+    /// episodes exactly; `None` (the default) when this environment cannot be saved, and a
+    /// resumed run then starts new episodes from a reseeded batch.
+    fn save_state(&self) -> Option<serde_json::Value> {
+        None
+    }
+
+    /// Puts the copies back into a state [`VecEnv::save_state`] returned and writes their
+    /// current observations into `obs`. On error nothing changes.
+    ///
+    /// # Errors
+    /// [`RlError::Record`] when `state` is not a state of this environment (other number of
+    /// copies, other robot, malformed); the default refuses every state.
+    fn restore_state(&mut self, state: &serde_json::Value, obs: &mut GoalObs) -> Result<()> {
+        let _ = (state, obs);
+        Err(RlError::Record {
+            path: "<environment state>".into(),
+            message: "this environment cannot restore a saved state".into(),
+        })
+    }
 }
 
 #[cfg(test)]

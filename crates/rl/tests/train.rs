@@ -225,3 +225,130 @@ fn checkpoint_and_resume_keep_the_counters_and_the_agent() {
     assert!(steps.windows(2).all(|w| w[0] <= w[1]), "{steps:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// progress.csv and eval.csv of `dir` without the wall-clock columns (fps, time elapsed).
+fn logs_without_times(dir: &Path) -> (Vec<String>, String) {
+    let progress = std::fs::read_to_string(dir.join("progress.csv")).unwrap();
+    let rows = progress
+        .lines()
+        .map(|l| {
+            l.split(',')
+                .enumerate()
+                .filter(|(i, _)| *i != 2 && *i != 3)
+                .map(|(_, f)| f)
+                .collect::<Vec<_>>()
+                .join(",")
+        })
+        .collect();
+    let eval = std::fs::read_to_string(dir.join("eval.csv")).unwrap();
+    (rows, eval)
+}
+
+#[test]
+fn a_run_resumed_from_a_checkpoint_with_its_buffer_is_the_uninterrupted_run() {
+    // TD3 on one environment trained per episode, and SAC + HER on three environments
+    // trained per step with three gradient steps (so checkpoints fall mid-episode for
+    // most copies, and the hindsight bookkeeping of running episodes must survive).
+    let cases = [
+        ("ur3_e1_td3.toml", vec![]),
+        (
+            "ur3_e2_sac_her.toml",
+            vec![
+                "training.n_envs=3".to_string(),
+                "agent.gradient_steps=3".into(),
+            ],
+        ),
+    ];
+    for (name, extra) in cases {
+        let base = std::env::temp_dir().join(format!(
+            "armgym-exact-resume-{}-{}",
+            std::process::id(),
+            name.trim_end_matches(".toml")
+        ));
+        let _ = std::fs::remove_dir_all(&base);
+        let mut sets = small(3);
+        sets.extend(extra.clone());
+        sets.push("training.save_replay=true".into());
+        sets.push("logging.tensorboard=false".into());
+        let full = load(name, &sets);
+        let whole = base.join("whole");
+        let s_whole = run::train(&full, &whole, false, false).unwrap();
+
+        // The same run stopped at 200 steps, then resumed to 400.
+        let mut first = sets.clone();
+        first.push("training.total_timesteps=200".into());
+        let cut = base.join("cut");
+        run::train(&load(name, &first), &cut, false, false).unwrap();
+        let ckpt = latest_checkpoint(&cut).unwrap();
+        assert!(ckpt.join("replay.bin").is_file(), "{name}");
+        assert!(ckpt.join("env_state.json").is_file(), "{name}");
+        let more = run::resolve(full.document.clone(), &cut.join("config.toml")).unwrap();
+        let s_cut = run::train(&more, &cut, true, false).unwrap();
+
+        assert_eq!(s_cut.total_timesteps, s_whole.total_timesteps, "{name}");
+        assert_eq!(s_cut.n_updates, s_whole.n_updates, "{name}");
+        assert_eq!(s_cut.rows, s_whole.rows, "{name}");
+        assert_eq!(
+            s_cut.first_step_at_criterion, s_whole.first_step_at_criterion,
+            "{name}"
+        );
+        let (rows_whole, eval_whole) = logs_without_times(&whole);
+        let (rows_cut, eval_cut) = logs_without_times(&cut);
+        assert!(rows_whole.len() > 5, "{name}: {rows_whole:?}");
+        assert_eq!(rows_cut, rows_whole, "{name}: progress.csv");
+        assert_eq!(eval_cut, eval_whole, "{name}: eval.csv");
+
+        // The final policies act identically, both actors.
+        let spec = run::env_spec(&full).unwrap();
+        let env = ReachVecEnv::new(spec, 1, 0);
+        let obs: Vec<f32> = (0..12 * 5).map(|i| (i as f32 * 0.61).cos() * 0.3).collect();
+        let policy = armgym_rl::trainer::POLICY_DIR;
+        for which in [
+            armgym_rl::ActorWeights::Online,
+            armgym_rl::ActorWeights::Target,
+        ] {
+            let mut acts = Vec::new();
+            for dir in [&whole, &cut] {
+                let mut a = run::build_agent(&full, &env).unwrap();
+                if a.load_policy(&dir.join(policy), which).is_err() {
+                    continue; // SAC has no target actor
+                }
+                let mut out = vec![0.0; 15];
+                a.act(&obs, true, &mut out).unwrap();
+                acts.push(out);
+            }
+            if acts.len() == 2 {
+                assert_eq!(acts[0], acts[1], "{name}: {which:?}");
+            }
+        }
+        let _ = std::fs::remove_dir_all(&base);
+    }
+}
+
+#[test]
+fn a_damaged_environment_state_is_an_error_naming_the_file() {
+    let dir = std::env::temp_dir().join(format!("armgym-bad-env-state-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut sets = small(4);
+    sets.push("training.total_timesteps=200".into());
+    sets.push("training.save_replay=true".into());
+    sets.push("logging.tensorboard=false".into());
+    let r = load("ur3_e1_td3.toml", &sets);
+    run::train(&r, &dir, false, false).unwrap();
+    let ckpt = latest_checkpoint(&dir).unwrap();
+    let file = ckpt.join("env_state.json");
+    let text = std::fs::read_to_string(&file).unwrap();
+    // Another robot's joint count.
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["env"][0]["q"].as_array_mut().unwrap().push(0.0.into());
+    std::fs::write(&file, v.to_string()).unwrap();
+    let mut doc = r.document.clone();
+    apply_override(&mut doc, "training.total_timesteps=300").unwrap();
+    let more = run::resolve(doc, &dir.join("config.toml")).unwrap();
+    let err = run::train(&more, &dir, true, false)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("env_state.json"), "{err}");
+    assert!(err.contains("q"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
