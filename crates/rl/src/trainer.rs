@@ -415,19 +415,31 @@ fn opt(v: Option<f64>) -> String {
     v.map(|v| v.to_string()).unwrap_or_default()
 }
 
-/// Keeps the header and the rows whose first field is at most `step`.
+/// Keeps the header and the complete rows whose first field is at most `step`. A row is
+/// complete when it ends in a newline and has the header's number of fields: a run killed
+/// while appending leaves at most one row that is not.
 fn truncate_csv(path: &Path, step: u64) -> Result<(), TrainError> {
     let Ok(text) = std::fs::read_to_string(path) else {
         return Ok(());
     };
     let mut out = String::new();
-    for (i, line) in text.lines().enumerate() {
-        let keep = i == 0
-            || line
-                .split(',')
-                .next()
-                .and_then(|s| s.parse::<u64>().ok())
-                .is_some_and(|s| s <= step);
+    let mut fields = 0;
+    for (i, line) in text.split_inclusive('\n').enumerate() {
+        let Some(line) = line.strip_suffix('\n') else {
+            continue;
+        };
+        let n = line.split(',').count();
+        let keep = if i == 0 {
+            fields = n;
+            true
+        } else {
+            n == fields
+                && line
+                    .split(',')
+                    .next()
+                    .and_then(|s| s.parse::<u64>().ok())
+                    .is_some_and(|s| s <= step)
+        };
         if keep {
             out.push_str(line);
             out.push('\n');
@@ -618,9 +630,9 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
             fps,
         };
         if let Some(f) = self.csv.as_mut() {
-            writeln!(
-                f,
-                "{},{},{},{},{},{},{},{},{},{},{}",
+            // One write per row: a run killed mid-row leaves one partial row at most.
+            let line = format!(
+                "{},{},{},{},{},{},{},{},{},{},{}\n",
                 row.step,
                 row.episodes,
                 fps,
@@ -632,8 +644,9 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
                 opt(row.critic_loss),
                 opt(row.ent_coef),
                 self.agent.n_updates()
-            )
-            .map_err(io_err(&self.run_dir.join("progress.csv")))?;
+            );
+            f.write_all(line.as_bytes())
+                .map_err(io_err(&self.run_dir.join("progress.csv")))?;
         }
         let t = row.step;
         self.scalar("rollout/ep_rew_mean", t, Some(row.ep_rew_mean))?;
@@ -662,7 +675,7 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
         let dist = rows.iter().map(|r| r.distance).sum::<f64>() / n;
         let t = self.state.num_timesteps;
         if let Some(f) = self.eval_csv.as_mut() {
-            writeln!(f, "{t},{sr},{rew},{len},{dist}")
+            f.write_all(format!("{t},{sr},{rew},{len},{dist}\n").as_bytes())
                 .map_err(io_err(&self.run_dir.join("eval.csv")))?;
         }
         self.scalar("eval/success_rate", t, Some(sr))?;
@@ -963,6 +976,26 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn truncation_keeps_complete_rows_up_to_the_step() {
+        let path = std::env::temp_dir().join(format!("armgym-trunc-{}.csv", std::process::id()));
+        // Rows after the checkpoint at 20, a wrong-width row, and a row cut by a kill whose
+        // first field ("1" of "100") would otherwise read as an early step.
+        std::fs::write(&path, "step,a,b\n10,1,2\n20,3,4\n30,5,6\n15,7\n1").unwrap();
+        truncate_csv(&path, 20).unwrap();
+        assert_eq!(
+            std::fs::read_to_string(&path).unwrap(),
+            "step,a,b\n10,1,2\n20,3,4\n"
+        );
+        std::fs::write(&path, "step,a,b\n10,1,2\n20,3").unwrap();
+        truncate_csv(&path, 20).unwrap();
+        assert_eq!(
+            std::fs::read_to_string(&path).unwrap(),
+            "step,a,b\n10,1,2\n"
+        );
+        std::fs::remove_file(&path).ok();
+    }
 
     fn row(step: u64, sr: f64, rew: f64, len: f64) -> LogRow {
         LogRow {
