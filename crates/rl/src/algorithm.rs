@@ -171,6 +171,11 @@ pub trait OffPolicyAlgorithm: Agent {
     /// Number of updates done so far.
     fn n_updates(&self) -> u64;
 
+    /// Tells the agent how much of the run is left (SB3's `progress_remaining`: 1 at the
+    /// start, 0 at the end), which its learning-rate schedule reads; the trainer calls it
+    /// before each round of updates.
+    fn set_progress_remaining(&mut self, progress_remaining: f64);
+
     /// Writes every learnable piece into the folder `dir` (which must exist): each network and
     /// target network as a `.bpk` burnpack file, each optimizer's state as a `.bpk`, and the
     /// update counter and RNG position in `agent_state.bin`; each file atomically.

@@ -15,6 +15,7 @@ use crate::algorithm::{
 };
 use crate::error::Result;
 use crate::halves;
+use crate::lr_schedule::LrSchedule;
 use crate::mlp::NetArch;
 use crate::noise::{explore, fill_uniform};
 use crate::replay::Batch;
@@ -27,6 +28,9 @@ use crate::rng::{rng_from_seed, AgentRng};
 pub struct DdpgConfig {
     /// Adam learning rate of actor and critic. SB3: 1e-3; thesis 1e-3.
     pub learning_rate: f64,
+    /// How the learning rate changes over the run: `"constant"` (SB3's default, the published
+    /// runs) or `"linear"` (down to 0 at the last step, RL Zoo's `lin_`).
+    pub learning_rate_schedule: LrSchedule,
     /// Adam ε. PyTorch's default 1e-8.
     pub adam_epsilon: f64,
     /// Replay capacity. SB3: 10⁶.
@@ -61,6 +65,7 @@ impl Default for DdpgConfig {
     fn default() -> Self {
         Self {
             learning_rate: 1e-3,
+            learning_rate_schedule: LrSchedule::Constant,
             adam_epsilon: 1e-8,
             buffer_size: 1_000_000,
             learning_starts: 100,
@@ -136,6 +141,8 @@ pub struct Ddpg {
     nets: DeterministicNets,
     rng: AgentRng,
     n_updates: u64,
+    /// SB3's `progress_remaining` (1 → 0 over the run), for the learning-rate schedule.
+    progress_remaining: f64,
     times: UpdateTimes,
 }
 
@@ -167,6 +174,7 @@ impl Ddpg {
             nets,
             rng,
             n_updates: 0,
+            progress_remaining: 1.0,
             times: UpdateTimes::default(),
         })
     }
@@ -234,6 +242,9 @@ impl OffPolicyAlgorithm for Ddpg {
         check_batch(batch, self.obs_dim, self.act_dim)?;
         let step = self.n_updates + 1;
         let c = &self.config;
+        let lr = c
+            .learning_rate_schedule
+            .rate(c.learning_rate, self.progress_remaining);
         let nets = &mut self.nets;
         let b = BatchTensors::new(batch, c.obs_clip, &nets.inner);
         let mut clock = Lap::start();
@@ -253,7 +264,7 @@ impl OffPolicyAlgorithm for Ddpg {
             (obs.clone(), actions),
             y,
             1.0,
-            c.learning_rate,
+            lr,
             |loss| finite_loss(loss, "DDPG", "critic", step),
         )?;
         self.times.critic_s += clock.lap();
@@ -262,12 +273,7 @@ impl OffPolicyAlgorithm for Ddpg {
         // (As two half-batch terms side by side: DeterministicNets::actor_loss_gradient.)
         let (value, grads) = nets.actor_loss_gradient(obs, c.action_l2);
         let actor_value = finite_value(value, "DDPG", "actor", step)?;
-        step_in_place(
-            &mut nets.actor_optim,
-            c.learning_rate,
-            &mut nets.actor,
-            grads,
-        );
+        step_in_place(&mut nets.actor_optim, lr, &mut nets.actor, grads);
         self.times.actor_s += clock.lap();
 
         // Soft target updates θ' ← τθ + (1 − τ)θ'.
@@ -280,6 +286,10 @@ impl OffPolicyAlgorithm for Ddpg {
             actor: Some(actor_value),
             ..Losses::default()
         })
+    }
+
+    fn set_progress_remaining(&mut self, progress_remaining: f64) {
+        self.progress_remaining = progress_remaining;
     }
 
     fn n_updates(&self) -> u64 {

@@ -79,6 +79,7 @@ pub mod error;
 pub mod gaussian;
 mod halves;
 pub mod her;
+pub mod lr_schedule;
 pub mod mlp;
 pub mod noise;
 #[cfg(test)]
@@ -105,6 +106,7 @@ pub use algorithm::{
 pub use ddpg::{Ddpg, DdpgConfig};
 pub use error::{Result, RlError};
 pub use her::{GoalSelection, HerConfig, HerSampler};
+pub use lr_schedule::LrSchedule;
 pub use mlp::{Activation, NetArch};
 pub use polyak::polyak_update;
 pub use replay::{Batch, ReplayBuffer};

@@ -17,6 +17,7 @@ use crate::algorithm::{
 use crate::critic::Critic;
 use crate::error::{Result, RlError};
 use crate::gaussian::GaussianActor;
+use crate::lr_schedule::LrSchedule;
 use crate::mlp::NetArch;
 use crate::noise::{explore, fill_uniform};
 use crate::polyak::polyak_update;
@@ -33,6 +34,9 @@ use crate::tensors::{matrix, write_into};
 pub struct SacConfig {
     /// Adam learning rate of actor, critics and temperature. SB3: 3e-4; thesis 1e-3.
     pub learning_rate: f64,
+    /// How the learning rate changes over the run: `"constant"` (SB3's default, the published
+    /// runs) or `"linear"` (down to 0 at the last step, RL Zoo's `lin_`).
+    pub learning_rate_schedule: LrSchedule,
     /// Adam ε. PyTorch's default 1e-8.
     pub adam_epsilon: f64,
     /// Replay capacity. SB3: 10⁶.
@@ -72,6 +76,7 @@ impl Default for SacConfig {
     fn default() -> Self {
         Self {
             learning_rate: 3e-4,
+            learning_rate_schedule: LrSchedule::Constant,
             adam_epsilon: 1e-8,
             buffer_size: 1_000_000,
             learning_starts: 100,
@@ -167,6 +172,8 @@ pub struct Sac {
     alpha: Alpha,
     rng: AgentRng,
     n_updates: u64,
+    /// SB3's `progress_remaining` (1 → 0 over the run), for the learning-rate schedule.
+    progress_remaining: f64,
     times: UpdateTimes,
 }
 
@@ -216,6 +223,7 @@ impl Sac {
             alpha,
             rng,
             n_updates: 0,
+            progress_remaining: 1.0,
             times: UpdateTimes::default(),
             device,
             inner,
@@ -319,6 +327,9 @@ impl OffPolicyAlgorithm for Sac {
         check_batch(batch, self.obs_dim, self.act_dim)?;
         let step = self.n_updates + 1;
         let c = &self.config;
+        let lr = c
+            .learning_rate_schedule
+            .rate(c.learning_rate, self.progress_remaining);
         let (rows, m) = (batch.len, self.act_dim);
         let b = BatchTensors::new(batch, c.obs_clip, &self.inner);
         let obs = b.obs.clone().autodiff();
@@ -342,7 +353,7 @@ impl OffPolicyAlgorithm for Sac {
                 .neg();
             ent_coef_loss = Some(finite_loss(&loss, "SAC", "entropy coefficient", step)?);
             let grads = GradientsParams::from_grads(loss.backward(), &*temperature);
-            *temperature = optimizer.step(c.learning_rate, temperature.clone(), grads);
+            *temperature = optimizer.step(lr, temperature.clone(), grads);
         }
         let mut actor_s = clock.lap();
 
@@ -361,7 +372,7 @@ impl OffPolicyAlgorithm for Sac {
             (obs.clone(), b.actions.autodiff()),
             y,
             0.5,
-            c.learning_rate,
+            lr,
             |loss| finite_loss(loss, "SAC", "critic", step),
         )?;
         self.times.critic_s += clock.lap();
@@ -371,9 +382,7 @@ impl OffPolicyAlgorithm for Sac {
         let actor_loss = (log_prob.mul_scalar(alpha) - min_q_pi).mean();
         let actor_value = finite_loss(&actor_loss, "SAC", "actor", step)?;
         let grads = GradientsParams::from_grads(actor_loss.backward(), &self.actor);
-        self.actor = self
-            .actor_optim
-            .step(c.learning_rate, self.actor.clone(), grads);
+        self.actor = self.actor_optim.step(lr, self.actor.clone(), grads);
         actor_s += clock.lap();
         self.times.actor_s += actor_s;
 
@@ -391,6 +400,10 @@ impl OffPolicyAlgorithm for Sac {
             ent_coef: Some(alpha),
             ent_coef_loss,
         })
+    }
+
+    fn set_progress_remaining(&mut self, progress_remaining: f64) {
+        self.progress_remaining = progress_remaining;
     }
 
     fn n_updates(&self) -> u64 {

@@ -7,6 +7,7 @@
 //! preset = "thesis"          # base values: "thesis" (the published runs, THESIS_CODE §2.1,
 //!                            # the default) or "sb3" (SB3 2.2.1 defaults); keys below override
 //! gamma = 0.95               # any key of Td3Config / DdpgConfig / SacConfig
+//! learning_rate_schedule = "constant"   # or "linear": down to 0 at the last step
 //! her = { n_sampled_goal = 4, goal_selection_strategy = "future" }   # optional
 //! [training]
 //! total_timesteps = 100000
@@ -160,28 +161,40 @@ fn overlay<T: Serialize + serde::de::DeserializeOwned>(
     base: T,
     keys: &toml::Table,
 ) -> Result<T, String> {
-    let mut table = match toml::Value::try_from(base).map_err(|e| e.to_string())? {
+    let base = match toml::Value::try_from(base).map_err(|e| e.to_string())? {
         toml::Value::Table(t) => t,
         _ => unreachable!("configurations are tables"),
     };
-    for (k, v) in keys {
-        table.insert(k.clone(), v.clone());
-    }
-    toml::Value::Table(table)
-        .try_into()
-        .map_err(|e: toml::de::Error| e.message().trim_end().to_string())
+    let with = |given: &mut dyn Iterator<Item = (&String, &toml::Value)>| {
+        let mut table = base.clone();
+        for (k, v) in given {
+            table.insert(k.clone(), v.clone());
+        }
+        toml::Value::Table(table).try_into::<T>()
+    };
+    with(&mut keys.iter()).map_err(|e: toml::de::Error| {
+        let message = e.message().trim_end().to_string();
+        // serde names unknown keys but not mistyped ones: find the key that fails alone.
+        match keys
+            .iter()
+            .find(|kv| with(&mut std::iter::once(*kv)).is_err())
+        {
+            Some((k, _)) if !message.contains(&format!("`{k}`")) => format!("key `{k}`: {message}"),
+            _ => message,
+        }
+    })
 }
 
-fn section<T: serde::de::DeserializeOwned + Default>(
+fn section<T: serde::de::DeserializeOwned + Serialize + Default>(
     sections: &toml::Table,
     name: &str,
 ) -> Result<T, String> {
     match sections.get(name) {
         None => Ok(T::default()),
-        Some(v) => v
-            .clone()
-            .try_into()
-            .map_err(|e: toml::de::Error| format!("[{name}]: {}", e.message().trim_end())),
+        Some(toml::Value::Table(t)) => {
+            overlay(T::default(), t).map_err(|e| format!("[{name}]: {e}"))
+        }
+        Some(_) => Err(format!("[{name}] must be a table")),
     }
 }
 
@@ -318,6 +331,7 @@ pub fn apply_override(doc: &mut toml::Table, assignment: &str) -> Result<(), Str
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::LrSchedule;
 
     fn parse(text: &str) -> Result<RunConfig, String> {
         RunConfig::from_sections(&toml::from_str(text).unwrap())
@@ -357,6 +371,39 @@ mod tests {
         assert!(e.contains("ppo"), "{e}");
         let e = parse("[agent]\nher = { k = 4 }\n").unwrap_err();
         assert!(e.contains('k'), "{e}");
+    }
+
+    #[test]
+    fn mistyped_keys_are_named() {
+        for (text, key, expected) in [
+            (
+                "[agent]\ngamma = \"x\"\ntau = 0.01\n",
+                "[agent] (td3): key `gamma`",
+                "f64",
+            ),
+            (
+                "[agent]\nalgorithm = \"sac\"\nlearning_rate_schedule = \"cosine\"\n",
+                "[agent] (sac): key `learning_rate_schedule`",
+                "`constant` or `linear`",
+            ),
+            (
+                "[training]\nseed = 1\nthreads = -2\n",
+                "[training]: key `threads`",
+                "usize",
+            ),
+            ("[logging]\ncsv = 3\n", "[logging]: key `csv`", "boolean"),
+        ] {
+            let e = parse(text).unwrap_err();
+            assert!(e.starts_with(key), "{e}");
+            assert!(e.contains(expected), "{e}");
+        }
+        assert!(parse("[training]\nseed = 1\n").is_ok());
+        assert!(!parse("[logging]\ncsv = false\n").unwrap().logging.csv);
+        let linear = parse("[agent]\nlearning_rate_schedule = \"linear\"\n").unwrap();
+        match linear.algorithm {
+            AlgorithmConfig::Td3(c) => assert_eq!(c.learning_rate_schedule, LrSchedule::Linear),
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]

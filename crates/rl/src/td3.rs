@@ -15,6 +15,7 @@ use crate::algorithm::{
 };
 use crate::error::Result;
 use crate::halves;
+use crate::lr_schedule::LrSchedule;
 use crate::mlp::NetArch;
 use crate::noise::{explore, fill_uniform};
 use crate::replay::Batch;
@@ -27,6 +28,9 @@ use crate::rng::{rng_from_seed, AgentRng};
 pub struct Td3Config {
     /// Adam learning rate of actor and critics. SB3: 1e-3; thesis 1e-3.
     pub learning_rate: f64,
+    /// How the learning rate changes over the run: `"constant"` (SB3's default, the published
+    /// runs) or `"linear"` (down to 0 at the last step, RL Zoo's `lin_`).
+    pub learning_rate_schedule: LrSchedule,
     /// Adam ε. PyTorch's default 1e-8 (Burn's own default is 1e-5).
     pub adam_epsilon: f64,
     /// Replay capacity. SB3: 10⁶.
@@ -71,6 +75,7 @@ impl Default for Td3Config {
     fn default() -> Self {
         Self {
             learning_rate: 1e-3,
+            learning_rate_schedule: LrSchedule::Constant,
             adam_epsilon: 1e-8,
             buffer_size: 1_000_000,
             learning_starts: 100,
@@ -158,6 +163,8 @@ pub struct Td3 {
     nets: DeterministicNets,
     rng: AgentRng,
     n_updates: u64,
+    /// SB3's `progress_remaining` (1 → 0 over the run), for the learning-rate schedule.
+    progress_remaining: f64,
     times: UpdateTimes,
 }
 
@@ -189,6 +196,7 @@ impl Td3 {
             nets,
             rng,
             n_updates: 0,
+            progress_remaining: 1.0,
             times: UpdateTimes::default(),
         })
     }
@@ -272,6 +280,9 @@ impl OffPolicyAlgorithm for Td3 {
         check_batch(batch, self.obs_dim, self.act_dim)?;
         let step = self.n_updates + 1;
         let c = &self.config;
+        let lr = c
+            .learning_rate_schedule
+            .rate(c.learning_rate, self.progress_remaining);
         let nets = &mut self.nets;
         let b = BatchTensors::new(batch, c.obs_clip, &nets.inner);
         let mut clock = Lap::start();
@@ -302,7 +313,7 @@ impl OffPolicyAlgorithm for Td3 {
             (obs.clone(), actions),
             y,
             1.0,
-            c.learning_rate,
+            lr,
             |loss| finite_loss(loss, "TD3", "critic", step),
         )?;
         self.times.critic_s += clock.lap();
@@ -313,12 +324,7 @@ impl OffPolicyAlgorithm for Td3 {
             // (As two half-batch terms side by side: DeterministicNets::actor_loss_gradient.)
             let (value, grads) = nets.actor_loss_gradient(obs, c.action_l2);
             actor_value = Some(finite_value(value, "TD3", "actor", step)?);
-            step_in_place(
-                &mut nets.actor_optim,
-                c.learning_rate,
-                &mut nets.actor,
-                grads,
-            );
+            step_in_place(&mut nets.actor_optim, lr, &mut nets.actor, grads);
             self.times.actor_s += clock.lap();
             // Soft target updates θ' ← τθ + (1 − τ)θ'.
             nets.soft_update_targets(c.tau);
@@ -331,6 +337,10 @@ impl OffPolicyAlgorithm for Td3 {
             actor: actor_value,
             ..Losses::default()
         })
+    }
+
+    fn set_progress_remaining(&mut self, progress_remaining: f64) {
+        self.progress_remaining = progress_remaining;
     }
 
     fn n_updates(&self) -> u64 {

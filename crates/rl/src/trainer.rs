@@ -870,6 +870,9 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
                 } else {
                     steps * n as u64
                 };
+                self.agent.set_progress_remaining(
+                    1.0 - self.state.num_timesteps as f64 / total.max(1) as f64,
+                );
                 self.train_round(gradient_steps, schedule.batch_size, &mut batch)?;
             }
             if self.config.checkpoint_every > 0
