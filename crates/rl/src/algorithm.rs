@@ -176,6 +176,9 @@ pub trait OffPolicyAlgorithm: Agent {
     /// before each round of updates.
     fn set_progress_remaining(&mut self, progress_remaining: f64);
 
+    /// The learning rate the next update uses (SB3's `train/learning_rate`).
+    fn learning_rate(&self) -> f64;
+
     /// Writes every learnable piece into the folder `dir` (which must exist): each network and
     /// target network as a `.bpk` burnpack file, each optimizer's state as a `.bpk`, and the
     /// update counter and RNG position in `agent_state.bin`; each file atomically.

@@ -280,9 +280,7 @@ impl OffPolicyAlgorithm for Td3 {
         check_batch(batch, self.obs_dim, self.act_dim)?;
         let step = self.n_updates + 1;
         let c = &self.config;
-        let lr = c
-            .learning_rate_schedule
-            .rate(c.learning_rate, self.progress_remaining);
+        let lr = self.learning_rate();
         let nets = &mut self.nets;
         let b = BatchTensors::new(batch, c.obs_clip, &nets.inner);
         let mut clock = Lap::start();
@@ -341,6 +339,12 @@ impl OffPolicyAlgorithm for Td3 {
 
     fn set_progress_remaining(&mut self, progress_remaining: f64) {
         self.progress_remaining = progress_remaining;
+    }
+
+    fn learning_rate(&self) -> f64 {
+        let c = &self.config;
+        c.learning_rate_schedule
+            .rate(c.learning_rate, self.progress_remaining)
     }
 
     fn n_updates(&self) -> u64 {

@@ -655,6 +655,8 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
         self.scalar("train/actor_loss", t, row.actor_loss)?;
         self.scalar("train/critic_loss", t, row.critic_loss)?;
         self.scalar("train/ent_coef", t, row.ent_coef)?;
+        let lr = self.agent.learning_rate();
+        self.scalar("train/learning_rate", t, Some(lr))?;
         self.scalar("time/fps", t, Some(fps))?;
         self.state.rows.push(row);
         self.state.row_times.push(elapsed);

@@ -123,10 +123,16 @@ fn at_the_end_of_a_linear_run_nothing_moves() {
         let before = actions(a.as_mut());
         let (_, after) = train(a.as_mut(), Some(0.0));
         assert_eq!(before, after, "{alg}: lr 0 at progress 0");
+        assert_eq!(a.learning_rate(), 0.0, "{alg}");
+        a.set_progress_remaining(0.25);
+        assert_eq!(a.learning_rate(), 2.5e-4, "{alg}");
         assert_eq!(a.n_updates(), 6, "{alg}: the updates still count");
         // Before any progress is reported, the full rate applies.
         let mut fresh = agent(alg, 1e-3, LrSchedule::Linear);
         let mut constant = agent(alg, 1e-3, LrSchedule::Constant);
+        assert_eq!(fresh.learning_rate(), 1e-3, "{alg}");
+        constant.set_progress_remaining(0.25);
+        assert_eq!(constant.learning_rate(), 1e-3, "{alg}");
         assert_eq!(
             train(fresh.as_mut(), None),
             train(constant.as_mut(), None),

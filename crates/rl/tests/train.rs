@@ -162,6 +162,7 @@ fn checkpoint_and_resume_keep_the_counters_and_the_agent() {
         "rollout/success_rate",
         "rollout/ep_rew_mean",
         "train/critic_loss",
+        "train/learning_rate",
         "time/fps",
     ] {
         assert!(scalars.iter().any(|(_, t, _)| t == tag), "{tag}");
