@@ -8,6 +8,8 @@
 
 use std::sync::Arc;
 
+use serde::Deserialize;
+
 use armgym_env::{
     EnvSnapshot, StepBatch, StepInfo, ACHIEVED_GOAL, ACTION_LEN, DESIRED_GOAL, GOAL_LEN, OBS_LEN,
 };
@@ -128,8 +130,7 @@ impl VecEnv for ReachVecEnv {
             path: "<environment state>".into(),
             message,
         };
-        let snapshots: Vec<EnvSnapshot> =
-            serde_json::from_value(state.clone()).map_err(|e| bad(e.to_string()))?;
+        let snapshots = Vec::<EnvSnapshot>::deserialize(state).map_err(|e| bad(e.to_string()))?;
         self.inner
             .restore(&snapshots)
             .map_err(|e| bad(e.to_string()))?;
