@@ -352,6 +352,29 @@ struct RunningEpisodes {
     lengths: Vec<u64>,
 }
 
+/// Reads `env_state.json` when the checkpoint has one, checking it holds `n` environments'
+/// returns and lengths (the environment's own part is checked when it is restored).
+fn read_running_episodes(path: &Path, n: usize) -> Result<Option<RunningEpisodes>, TrainError> {
+    if !path.is_file() {
+        return Ok(None);
+    }
+    let bad = |message: String| RlError::Record {
+        path: path.to_path_buf(),
+        message,
+    };
+    let text = std::fs::read_to_string(path).map_err(io_err(path))?;
+    let e: RunningEpisodes = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
+    if e.returns.len() != n || e.lengths.len() != n {
+        return Err(bad(format!(
+            "{} returns and {} lengths for {n} environments",
+            e.returns.len(),
+            e.lengths.len()
+        ))
+        .into());
+    }
+    Ok(Some(e))
+}
+
 /// File names in a checkpoint folder.
 const TRAINER_STATE_FILE: &str = "trainer_state.json";
 const REPLAY_FILE: &str = "replay.bin";
@@ -396,7 +419,6 @@ pub struct Trainer<'a, E: EpisodeEnv> {
     csv: Option<std::fs::File>,
     eval_csv: Option<std::fs::File>,
     tb: Option<EventWriter>,
-    last_losses: (Option<f64>, Option<f64>, Option<f64>),
     times: TimeBreakdown,
     /// Return and length so far of each copy's running episode.
     ep_ret: Vec<f64>,
@@ -517,30 +539,8 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
                         }
                         .into());
                     }
-                    let episodes = if episodes_path.is_file() {
-                        let text = std::fs::read_to_string(&episodes_path)
-                            .map_err(io_err(&episodes_path))?;
-                        let e: RunningEpisodes =
-                            serde_json::from_str(&text).map_err(|e| RlError::Record {
-                                path: episodes_path.clone(),
-                                message: e.to_string(),
-                            })?;
-                        if e.returns.len() != spec.num_envs || e.lengths.len() != spec.num_envs {
-                            return Err(RlError::Record {
-                                path: episodes_path,
-                                message: format!(
-                                    "{} returns and {} lengths for {} environments",
-                                    e.returns.len(),
-                                    e.lengths.len(),
-                                    spec.num_envs
-                                ),
-                            }
-                            .into());
-                        }
-                        Some((episodes_path, e))
-                    } else {
-                        None
-                    };
+                    let episodes = read_running_episodes(&episodes_path, spec.num_envs)?
+                        .map(|e| (episodes_path, e));
                     (replay, episodes)
                 } else {
                     (ReplayBuffer::new(spec, schedule.buffer_size)?, None)
@@ -593,7 +593,6 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
             csv,
             eval_csv,
             tb,
-            last_losses: state.last_losses,
             state,
             times: TimeBreakdown::default(),
             ep_ret: vec![0.0; spec.num_envs],
@@ -624,9 +623,9 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
             ep_rew_mean: s.ep_rewards.iter().sum::<f64>() / n,
             ep_len_mean: s.ep_lengths.iter().sum::<f64>() / n,
             success_rate: s.ep_success.iter().filter(|&&b| b).count() as f64 / n,
-            actor_loss: self.last_losses.0,
-            critic_loss: self.last_losses.1,
-            ent_coef: self.last_losses.2,
+            actor_loss: s.last_losses.0,
+            critic_loss: s.last_losses.1,
+            ent_coef: s.last_losses.2,
             fps,
         };
         if let Some(f) = self.csv.as_mut() {
@@ -723,7 +722,6 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
         state.rng = RngState::of(&self.rng);
         state.n_updates = self.agent.n_updates();
         state.elapsed_before_s = elapsed_now;
-        state.last_losses = self.last_losses;
         let json = serde_json::to_vec_pretty(&state).expect("state serialises");
         crate::record::write_atomic(&tmp.join(TRAINER_STATE_FILE), &json)?;
         let _ = std::fs::remove_dir_all(&fin);
@@ -969,10 +967,11 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
             }
         }
         let mean = |s: f64, k: u64| (k > 0).then(|| s / k as f64);
-        self.last_losses = (
-            mean(actor, na).or(self.last_losses.0),
-            mean(critic, nc).or(self.last_losses.1),
-            mean(ent, ne).or(self.last_losses.2),
+        let last = &mut self.state.last_losses;
+        *last = (
+            mean(actor, na).or(last.0),
+            mean(critic, nc).or(last.1),
+            mean(ent, ne).or(last.2),
         );
         Ok(())
     }
