@@ -1,0 +1,78 @@
+"""Cross-check, not part of armgym: Stable-Baselines3's DDPG trained on armgym's own E2 UR3
+environment, so that only the agent differs from `armgym train experiments/ur3_e2_ddpg.toml`.
+
+The environment runs in armgym (`cargo run --release -p armgym-env --example stdio_server --
+experiments/ur3_e2_ddpg.toml SEED`: informed IK, self-collision, the obstacle with its 2 mm
+margin, the reward with its obstacle term) and is stepped over a pipe, one line per call.
+The agent is SB3 2.2.1 DDPG at the published settings (THESIS_CODE.md §2.1: gamma 0.95, lr
+1e-3, batch 256, [256, 256, 256], Gaussian action noise 0.1, SB3 < 2.3 defaults
+train_freq = (1, "episode"), gradient_steps = -1, learning_starts 100, tau 0.005), the dict
+observation (observation = p, v; achieved_goal = p; desired_goal = target) through
+MultiInputPolicy, one torch thread, time limit 100 steps (armgym's own truncation).
+Prints the first logged time step at which SB3's rollout/success_rate reached 0.80
+(log_interval = 10 episodes), as THESIS_CODE.md §2.2 computes it.
+
+Usage: python e2_bridge.py SEED STEPS OUTDIR [SERVER]   (see README.md beside this file)
+"""
+import os, subprocess, sys, time, csv
+import numpy as np, gymnasium as gym
+from gymnasium import spaces
+import torch
+torch.set_num_threads(1)
+from stable_baselines3 import DDPG
+from stable_baselines3.common.noise import NormalActionNoise
+from stable_baselines3.common.monitor import Monitor
+from stable_baselines3.common.logger import configure
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+
+
+class Bridge(gym.Env):
+    def __init__(self, server, seed):
+        b = spaces.Box(-10, 10, (3,), np.float32)
+        self.action_space = spaces.Box(-1, 1, (3,), np.float32)
+        self.observation_space = spaces.Dict({"observation": spaces.Box(-10, 10, (6,), np.float32),
+                                              "achieved_goal": b, "desired_goal": b})
+        self.proc = subprocess.Popen([server, os.path.join(ROOT, "experiments/ur3_e2_ddpg.toml"), str(seed)],
+                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1,
+                                     cwd=ROOT)
+
+    def _call(self, line):
+        self.proc.stdin.write(line + "\n")
+        self.proc.stdin.flush()
+        reply = self.proc.stdout.readline().split()
+        if not reply or reply[0] == "error:":
+            raise RuntimeError(f"server: {' '.join(reply)} (request {line!r})")
+        return [float(x) for x in reply]
+
+    @staticmethod
+    def _obs(v):
+        v = np.asarray(v[:12], np.float32)
+        return {"observation": v[:6], "achieved_goal": v[6:9], "desired_goal": v[9:12]}
+
+    def reset(self, seed=None, options=None):
+        super().reset(seed=seed)
+        r = self._call("reset")
+        return self._obs(r), {"is_success": bool(r[12])}
+
+    def step(self, a):
+        a = np.clip(a, -1, 1)
+        r = self._call("step " + " ".join(repr(float(x)) for x in a))
+        return self._obs(r), r[12], bool(r[13]), bool(r[14]), {"is_success": bool(r[15])}
+
+
+seed, steps, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
+server = sys.argv[4] if len(sys.argv) > 4 else os.path.join(ROOT, "target/release/examples/stdio_server")
+os.makedirs(out, exist_ok=True)
+env = Monitor(Bridge(server, seed))
+model = DDPG("MultiInputPolicy", env, gamma=0.95, learning_rate=0.001, batch_size=256,
+             policy_kwargs={"net_arch": [256, 256, 256]},
+             train_freq=(1, "episode"), gradient_steps=-1,
+             action_noise=NormalActionNoise(np.zeros(3), 0.1 * np.ones(3)), seed=seed, device="cpu")
+model.set_logger(configure(out, ["csv"]))
+t0 = time.time()
+model.learn(total_timesteps=steps, log_interval=10)
+rows = list(csv.DictReader(open(os.path.join(out, "progress.csv"))))
+first = next((int(r["time/total_timesteps"]) for r in rows
+              if r.get("rollout/success_rate") and float(r["rollout/success_rate"]) >= 0.80), None)
+print(f"sb3 ddpg e2 seed {seed} first {first} wall {time.time()-t0:.0f}s final {rows[-1]['rollout/success_rate']}", flush=True)
