@@ -45,6 +45,7 @@
 //! - [`EnvSnapshot`]: one copy's state as data ([`VecEnv::snapshot`], [`VecEnv::restore`]),
 //!   for checkpoints that continue running episodes exactly.
 //! - [`policy`]: the proportional controller and random actions.
+//! - [`stdio`]: one environment served over a line protocol to another process.
 
 pub mod config;
 mod env;
@@ -53,6 +54,7 @@ pub mod experiment;
 pub mod policy;
 mod snapshot;
 mod spec;
+pub mod stdio;
 pub mod task;
 mod vec_env;
 

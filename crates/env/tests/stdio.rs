@@ -1,0 +1,54 @@
+//! The line protocol answers exactly what the environment does when stepped directly.
+
+mod common;
+
+use armgym_env::{stdio::serve, Env, EnvConfig};
+use common::spec;
+
+fn numbers(line: &str) -> Vec<f32> {
+    line.split_whitespace()
+        .map(|w| w.parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn replies_are_the_environment_stepped_directly() {
+    let s = spec("ur3", EnvConfig::for_task("e2"));
+    let actions = [
+        [0.0f32, 0.0, -1.0],
+        [0.5, 0.5, -1.0],
+        [0.3, -0.2, 0.1],
+        [1.0, 1.0, 1.0],
+    ];
+    let mut input = String::from("reset\n");
+    for a in &actions {
+        input.push_str(&format!("step {} {} {}\n", a[0], a[1], a[2]));
+    }
+    input.push_str("fly 1\n\nstep 1 2\nreset\nquit\nreset\n");
+    let mut out = Vec::new();
+    serve(&mut Env::new(s.clone(), 4, 0), input.as_bytes(), &mut out).unwrap();
+    let text = String::from_utf8(out).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    // reset, four steps, three errors, reset; nothing after quit.
+    assert_eq!(lines.len(), 9, "{text}");
+
+    let mut env = Env::new(s, 4, 0);
+    let first = env.reset();
+    let r = numbers(lines[0]);
+    assert_eq!(&r[..12], &first[..]);
+    assert_eq!(r[12], 0.0);
+    for (k, a) in actions.iter().enumerate() {
+        let step = env.step(*a);
+        let r = numbers(lines[1 + k]);
+        assert_eq!(&r[..12], &step.obs[..], "step {k}");
+        assert_eq!(r[12], step.reward, "step {k}");
+        assert_eq!(r[13], f32::from(u8::from(step.terminated)), "step {k}");
+        assert_eq!(r[14], f32::from(u8::from(step.truncated)), "step {k}");
+        assert_eq!(r[15], f32::from(u8::from(step.info.is_success)), "step {k}");
+    }
+    assert_eq!(lines[5], "error: unknown request `fly`");
+    assert_eq!(lines[6], "error: empty request");
+    assert_eq!(lines[7], "error: step needs 3 numbers");
+    let again = env.reset();
+    assert_eq!(&numbers(lines[8])[..12], &again[..]);
+}
