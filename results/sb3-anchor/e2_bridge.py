@@ -14,9 +14,8 @@ Prints the first logged time step at which SB3's rollout/success_rate reached 0.
 
 Usage: python e2_bridge.py SEED STEPS OUTDIR [SERVER]   (see README.md beside this file)
 """
-import os, subprocess, sys, time, csv
-import numpy as np, gymnasium as gym
-from gymnasium import spaces
+import os, sys, time, csv
+import numpy as np
 import torch
 torch.set_num_threads(1)
 from stable_baselines3 import DDPG
@@ -24,47 +23,13 @@ from stable_baselines3.common.noise import NormalActionNoise
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.logger import configure
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-
-
-class Bridge(gym.Env):
-    def __init__(self, server, seed):
-        b = spaces.Box(-10, 10, (3,), np.float32)
-        self.action_space = spaces.Box(-1, 1, (3,), np.float32)
-        self.observation_space = spaces.Dict({"observation": spaces.Box(-10, 10, (6,), np.float32),
-                                              "achieved_goal": b, "desired_goal": b})
-        self.proc = subprocess.Popen([server, os.path.join(ROOT, "experiments/ur3_e2_ddpg.toml"), str(seed)],
-                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1,
-                                     cwd=ROOT)
-
-    def _call(self, line):
-        self.proc.stdin.write(line + "\n")
-        self.proc.stdin.flush()
-        reply = self.proc.stdout.readline().split()
-        if not reply or reply[0] == "error:":
-            raise RuntimeError(f"server: {' '.join(reply)} (request {line!r})")
-        return [float(x) for x in reply]
-
-    @staticmethod
-    def _obs(v):
-        v = np.asarray(v[:12], np.float32)
-        return {"observation": v[:6], "achieved_goal": v[6:9], "desired_goal": v[9:12]}
-
-    def reset(self, seed=None, options=None):
-        super().reset(seed=seed)
-        r = self._call("reset")
-        return self._obs(r), {"is_success": bool(r[12])}
-
-    def step(self, a):
-        a = np.clip(a, -1, 1)
-        r = self._call("step " + " ".join(repr(float(x)) for x in a))
-        return self._obs(r), r[12], bool(r[13]), bool(r[14]), {"is_success": bool(r[15])}
-
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bridge_env import Bridge, SERVER
 
 seed, steps, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
-server = sys.argv[4] if len(sys.argv) > 4 else os.path.join(ROOT, "target/release/examples/stdio_server")
+server = sys.argv[4] if len(sys.argv) > 4 else SERVER
 os.makedirs(out, exist_ok=True)
-env = Monitor(Bridge(server, seed))
+env = Monitor(Bridge(server, seed, "experiments/ur3_e2_ddpg.toml"))
 model = DDPG("MultiInputPolicy", env, gamma=0.95, learning_rate=0.001, batch_size=256,
              policy_kwargs={"net_arch": [256, 256, 256]},
              train_freq=(1, "episode"), gradient_steps=-1,

@@ -1,0 +1,44 @@
+"""The Gymnasium side of armgym's stdio protocol (`armgym_env::stdio`): one armgym environment
+in a child process (`stdio_server EXPERIMENT SEED`), as a goal-conditioned `gym.Env` with the
+dict observation (observation = p, v; achieved_goal = p; desired_goal = target).
+A test tool, not part of armgym."""
+import os, subprocess
+import numpy as np, gymnasium as gym
+from gymnasium import spaces
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+SERVER = os.path.join(ROOT, "target/release/examples/stdio_server")
+
+
+class Bridge(gym.Env):
+    def __init__(self, server, seed, experiment):
+        b = spaces.Box(-10, 10, (3,), np.float32)
+        self.action_space = spaces.Box(-1, 1, (3,), np.float32)
+        self.observation_space = spaces.Dict({"observation": spaces.Box(-10, 10, (6,), np.float32),
+                                              "achieved_goal": b, "desired_goal": b})
+        self.proc = subprocess.Popen([server, os.path.join(ROOT, experiment), str(seed)],
+                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1,
+                                     cwd=ROOT)
+
+    def _call(self, line):
+        self.proc.stdin.write(line + "\n")
+        self.proc.stdin.flush()
+        reply = self.proc.stdout.readline().split()
+        if not reply or reply[0] == "error:":
+            raise RuntimeError(f"server: {' '.join(reply)} (request {line!r})")
+        return [float(x) for x in reply]
+
+    @staticmethod
+    def _obs(v):
+        v = np.asarray(v[:12], np.float32)
+        return {"observation": v[:6], "achieved_goal": v[6:9], "desired_goal": v[9:12]}
+
+    def reset(self, seed=None, options=None):
+        super().reset(seed=seed)
+        r = self._call("reset")
+        return self._obs(r), {"is_success": bool(r[12])}
+
+    def step(self, a):
+        a = np.clip(a, -1, 1)
+        r = self._call("step " + " ".join(repr(float(x)) for x in a))
+        return self._obs(r), r[12], bool(r[13]), bool(r[14]), {"is_success": bool(r[15])}
