@@ -27,6 +27,35 @@ impl LrSchedule {
     }
 }
 
+/// An agent's learning rate: the configured rate, its schedule and where the run stands.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScheduledRate {
+    base: f64,
+    schedule: LrSchedule,
+    progress_remaining: f64,
+}
+
+impl ScheduledRate {
+    /// `base` under `schedule`, at the start of a run (progress remaining 1).
+    pub fn new(base: f64, schedule: LrSchedule) -> Self {
+        Self {
+            base,
+            schedule,
+            progress_remaining: 1.0,
+        }
+    }
+
+    /// Records how much of the run is left (1 at the start, 0 at the end).
+    pub fn set_progress_remaining(&mut self, progress_remaining: f64) {
+        self.progress_remaining = progress_remaining;
+    }
+
+    /// The rate now.
+    pub fn rate(&self) -> f64 {
+        self.schedule.rate(self.base, self.progress_remaining)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -41,5 +70,9 @@ mod tests {
         assert_eq!(s.rate(1e-3, 1.5), 1e-3);
         assert_eq!(LrSchedule::Constant.rate(1e-3, 0.1), 1e-3);
         assert_eq!(LrSchedule::default(), LrSchedule::Constant);
+        let mut r = ScheduledRate::new(1e-3, LrSchedule::Linear);
+        assert_eq!(r.rate(), 1e-3);
+        r.set_progress_remaining(0.5);
+        assert_eq!(r.rate(), 5e-4);
     }
 }

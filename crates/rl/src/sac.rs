@@ -17,7 +17,7 @@ use crate::algorithm::{
 use crate::critic::Critic;
 use crate::error::{Result, RlError};
 use crate::gaussian::GaussianActor;
-use crate::lr_schedule::LrSchedule;
+use crate::lr_schedule::{LrSchedule, ScheduledRate};
 use crate::mlp::NetArch;
 use crate::noise::{explore, fill_uniform};
 use crate::polyak::polyak_update;
@@ -172,8 +172,8 @@ pub struct Sac {
     alpha: Alpha,
     rng: AgentRng,
     n_updates: u64,
-    /// SB3's `progress_remaining` (1 → 0 over the run), for the learning-rate schedule.
-    progress_remaining: f64,
+    /// The learning rate of every optimizer, with its schedule.
+    lr: ScheduledRate,
     times: UpdateTimes,
 }
 
@@ -223,7 +223,7 @@ impl Sac {
             alpha,
             rng,
             n_updates: 0,
-            progress_remaining: 1.0,
+            lr: ScheduledRate::new(config.learning_rate, config.learning_rate_schedule),
             times: UpdateTimes::default(),
             device,
             inner,
@@ -401,13 +401,11 @@ impl OffPolicyAlgorithm for Sac {
     }
 
     fn set_progress_remaining(&mut self, progress_remaining: f64) {
-        self.progress_remaining = progress_remaining;
+        self.lr.set_progress_remaining(progress_remaining);
     }
 
     fn learning_rate(&self) -> f64 {
-        let c = &self.config;
-        c.learning_rate_schedule
-            .rate(c.learning_rate, self.progress_remaining)
+        self.lr.rate()
     }
 
     fn n_updates(&self) -> u64 {

@@ -15,7 +15,7 @@ use crate::algorithm::{
 };
 use crate::error::Result;
 use crate::halves;
-use crate::lr_schedule::LrSchedule;
+use crate::lr_schedule::{LrSchedule, ScheduledRate};
 use crate::mlp::NetArch;
 use crate::noise::{explore, fill_uniform};
 use crate::replay::Batch;
@@ -163,8 +163,8 @@ pub struct Td3 {
     nets: DeterministicNets,
     rng: AgentRng,
     n_updates: u64,
-    /// SB3's `progress_remaining` (1 → 0 over the run), for the learning-rate schedule.
-    progress_remaining: f64,
+    /// The learning rate of every optimizer, with its schedule.
+    lr: ScheduledRate,
     times: UpdateTimes,
 }
 
@@ -189,6 +189,7 @@ impl Td3 {
             device,
             &mut rng,
         );
+        let lr = ScheduledRate::new(config.learning_rate, config.learning_rate_schedule);
         Ok(Self {
             config,
             obs_dim,
@@ -196,7 +197,7 @@ impl Td3 {
             nets,
             rng,
             n_updates: 0,
-            progress_remaining: 1.0,
+            lr,
             times: UpdateTimes::default(),
         })
     }
@@ -338,13 +339,11 @@ impl OffPolicyAlgorithm for Td3 {
     }
 
     fn set_progress_remaining(&mut self, progress_remaining: f64) {
-        self.progress_remaining = progress_remaining;
+        self.lr.set_progress_remaining(progress_remaining);
     }
 
     fn learning_rate(&self) -> f64 {
-        let c = &self.config;
-        c.learning_rate_schedule
-            .rate(c.learning_rate, self.progress_remaining)
+        self.lr.rate()
     }
 
     fn n_updates(&self) -> u64 {
