@@ -42,3 +42,14 @@ class Bridge(gym.Env):
         a = np.clip(a, -1, 1)
         r = self._call("step " + " ".join(repr(float(x)) for x in a))
         return self._obs(r), r[12], bool(r[13]), bool(r[14]), {"is_success": bool(r[15])}
+
+
+def published(seed):
+    """SB3 keyword arguments of the published runs (THESIS_CODE.md §2.1) for TD3 and DDPG:
+    gamma 0.95, lr 1e-3, batch 256, [256, 256, 256], Gaussian action noise 0.1, and SB3 < 2.3's
+    train_freq = (1, "episode"), gradient_steps = -1."""
+    from stable_baselines3.common.noise import NormalActionNoise
+    return dict(gamma=0.95, learning_rate=0.001, batch_size=256,
+                policy_kwargs={"net_arch": [256, 256, 256]},
+                train_freq=(1, "episode"), gradient_steps=-1,
+                action_noise=NormalActionNoise(np.zeros(3), 0.1 * np.ones(3)), seed=seed, device="cpu")

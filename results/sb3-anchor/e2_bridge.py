@@ -19,21 +19,17 @@ import numpy as np
 import torch
 torch.set_num_threads(1)
 from stable_baselines3 import DDPG
-from stable_baselines3.common.noise import NormalActionNoise
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.logger import configure
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bridge_env import Bridge, SERVER
+from bridge_env import Bridge, SERVER, published
 
 seed, steps, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
 server = sys.argv[4] if len(sys.argv) > 4 else SERVER
 os.makedirs(out, exist_ok=True)
 env = Monitor(Bridge(server, seed, "experiments/ur3_e2_ddpg.toml"))
-model = DDPG("MultiInputPolicy", env, gamma=0.95, learning_rate=0.001, batch_size=256,
-             policy_kwargs={"net_arch": [256, 256, 256]},
-             train_freq=(1, "episode"), gradient_steps=-1,
-             action_noise=NormalActionNoise(np.zeros(3), 0.1 * np.ones(3)), seed=seed, device="cpu")
+model = DDPG("MultiInputPolicy", env, **published(seed))
 model.set_logger(configure(out, ["csv"]))
 t0 = time.time()
 model.learn(total_timesteps=steps, log_interval=10)
