@@ -118,6 +118,30 @@ fn every_experiment_file_resolves() {
     assert!(e.contains("gama"), "{e}");
 }
 
+/// Each `*_utd2.toml` is its published experiment with one change, two gradient steps after
+/// every environment step: setting those two keys on the published file gives the same
+/// resolved document, and nothing else differs.
+#[test]
+fn the_utd2_experiments_differ_from_the_published_ones_only_in_the_update_schedule() {
+    let mut n = 0;
+    for base in ["ur3_e1_td3", "ur3_e2_ddpg"] {
+        let utd2 = load(&format!("{base}_utd2.toml"), &[]);
+        let published = load(&format!("{base}.toml"), &[]);
+        assert_ne!(utd2.document, published.document, "{base}");
+        let set = load(
+            &format!("{base}.toml"),
+            &[
+                "agent.train_freq=[1, \"step\"]".to_string(),
+                "agent.gradient_steps=2".to_string(),
+            ],
+        );
+        assert_eq!(utd2.document, set.document, "{base}");
+        assert_eq!(utd2.run, set.run, "{base}");
+        n += 1;
+    }
+    assert_eq!(n, 2);
+}
+
 fn small(seed: u64) -> Vec<String> {
     [
         "training.total_timesteps=400".to_string(),
