@@ -337,10 +337,14 @@ fn train_writes_curves_and_plot_redraws_them() {
 /// so that bound is not the thesis's: it is our measured figure with room for another CPU's
 /// rounding (results/README.md says so) — and 0.00159 m with the target actor, below the
 /// thesis's, which is that bound; DDPG E2 0.00342 and 0.00159 m, both below the thesis's
-/// 0.00588.
-const COMMITTED_RUNS: [(&str, f64, f64, f64); 2] = [
+/// 0.00588. The same experiments with two gradient steps per environment step
+/// (`experiments/*_utd2.toml`): TD3 E1 0.00200 and 0.00176 m, DDPG E2 0.00200 and 0.00180 m —
+/// every bound the thesis's.
+const COMMITTED_RUNS: [(&str, f64, f64, f64); 4] = [
     ("results/ur3-td3-e1", 0.0033, 0.00244, 0.00244),
     ("results/ur3-ddpg-e2", 0.00588, 0.00588, 0.00588),
+    ("results/ur3-td3-e1-utd2", 0.00244, 0.00244, 0.00244),
+    ("results/ur3-ddpg-e2-utd2", 0.00588, 0.00588, 0.00588),
 ];
 
 /// `armgym eval DIR --targets 100 --seed 12345` plus `extra`: its JSON (the part before the
