@@ -10,7 +10,7 @@ use std::path::PathBuf;
 
 use armgym_rl::run;
 use armgym_rl::schema::apply_override;
-use armgym_rl::trainer::{TimeBreakdown, TrainSummary};
+use armgym_rl::{TimeBreakdown, TrainSummary};
 
 use crate::files::write_atomic;
 use crate::train_cmd::{input, read_experiment, run_error};

@@ -13,9 +13,9 @@
 //! JSON on stdout, then a Markdown table row for the policy and one for the straight line.
 
 use crate::train_cmd::ActorArg;
-use armgym_rl::reach::ReachVecEnv;
-use armgym_rl::trainer::{evaluate, evaluate_with, EpisodeRow, EvalActions};
+use armgym_rl::ReachVecEnv;
 use armgym_rl::RlError;
+use armgym_rl::{evaluate, evaluate_with, EvalActions, Scores};
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -92,66 +92,4 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         line.markdown_row(&dir, "straight line (same targets)")
     )?;
     Ok(())
-}
-
-/// The prediction test's figures of one set of episodes (THESIS_CODE §2.3).
-struct Scores {
-    targets: f64,
-    successes: usize,
-    reward: f64,
-    length: f64,
-    ape: f64,
-    reward_all: f64,
-    length_all: f64,
-}
-
-impl Scores {
-    fn of(rows: &[EpisodeRow]) -> Self {
-        let ok: Vec<_> = rows.iter().filter(|r| r.success).collect();
-        // `+ 0.0`: an empty float sum is −0.0, which would print as "-0.0" with no successes.
-        let sum = |f: &dyn Fn(&EpisodeRow) -> f64| ok.iter().map(|r| f(r)).sum::<f64>() + 0.0;
-        Self {
-            targets: rows.len() as f64,
-            successes: ok.len(),
-            reward: sum(&|r| r.reward),
-            length: sum(&|r| f64::from(r.length)),
-            ape: sum(&|r| r.distance),
-            reward_all: rows.iter().map(|r| r.reward).sum::<f64>(),
-            length_all: rows.iter().map(|r| f64::from(r.length)).sum::<f64>(),
-        }
-    }
-
-    /// Adds the figures to a JSON object: the thesis's (sums over the successes divided by
-    /// the targets), per success, and over all episodes.
-    fn write_into(&self, json: &mut serde_json::Value) {
-        let (n, k) = (self.targets, self.successes as f64);
-        let per = |s: f64| if k > 0.0 { s / k } else { f64::NAN };
-        let fields = [
-            ("success_rate", k / n),
-            ("mean_reward", self.reward / n),
-            ("mean_episode_length", self.length / n),
-            ("mean_abs_position_error", self.ape / n),
-            ("mean_reward_per_success", per(self.reward)),
-            ("mean_episode_length_per_success", per(self.length)),
-            ("mean_abs_position_error_per_success", per(self.ape)),
-            ("mean_reward_all", self.reward_all / n),
-            ("mean_episode_length_all", self.length_all / n),
-        ];
-        json["successes"] = self.successes.into();
-        for (key, value) in fields {
-            // serde_json writes a NaN as null.
-            json[key] = value.into();
-        }
-    }
-
-    fn markdown_row(&self, dir: &str, name: &str) -> String {
-        let n = self.targets;
-        format!(
-            "| {dir} | {name} | {:.2} | {:.3} | {:.2} | {:.4} |",
-            self.successes as f64 / n,
-            self.reward / n,
-            self.length / n,
-            self.ape / n
-        )
-    }
 }

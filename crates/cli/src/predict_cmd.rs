@@ -231,57 +231,6 @@ fn fit(
     }
 }
 
-/// One episode's outcome.
-struct Episode {
-    path: Vec<[f64; 3]>,
-    steps: u32,
-    success: bool,
-    reward: f64,
-    final_distance: f64,
-    end_reason: Option<&'static str>,
-}
-
-fn run_episode(
-    agent: &mut dyn armgym_rl::OffPolicyAlgorithm,
-    env: &mut Env,
-    target: [f64; 3],
-    deterministic: bool,
-) -> anyhow::Result<Episode> {
-    let mut obs = env.reset_with_target(target);
-    let mut path = vec![env.position()];
-    let mut action = [0.0f32; armgym_env::ACTION_LEN];
-    let max_steps = env.spec().config().max_steps;
-    let mut ep = Episode {
-        path: Vec::new(),
-        steps: 0,
-        success: false,
-        reward: 0.0,
-        final_distance: (Vector3::from(env.position()) - Vector3::from(target)).norm(),
-        end_reason: None,
-    };
-    // The environment truncates at max_steps (≥ 1); the bound only guards the loop.
-    while ep.steps <= max_steps {
-        if deterministic {
-            agent.act(&obs, true, &mut action)?;
-        } else {
-            agent.act_predict(&obs, &mut action)?;
-        }
-        let step = env.step(action);
-        path.push(env.position());
-        ep.steps += 1;
-        ep.reward += f64::from(step.reward);
-        ep.success = step.info.is_success;
-        ep.final_distance = step.info.distance;
-        obs = step.obs;
-        if step.terminated || step.truncated {
-            ep.end_reason = step.info.end_reason(step.terminated).map(|r| r.name());
-            break;
-        }
-    }
-    ep.path = path;
-    Ok(ep)
-}
-
 fn csv_path(path: &[[f64; 3]]) -> String {
     let mut s = String::from("step,x,y,z\n");
     for (i, p) in path.iter().enumerate() {
@@ -423,7 +372,7 @@ pub fn run(args: &PredictArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         );
     }
 
-    let ep = run_episode(agent.as_mut(), &mut env, target, args.deterministic)?;
+    let ep = armgym_rl::run_episode(agent.as_mut(), &mut env, target, args.deterministic)?;
     let smooth =
         smooth_path(&ep.path).map_err(|e| anyhow::anyhow!("cannot smooth the path: {e}"))?;
 

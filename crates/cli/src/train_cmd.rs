@@ -106,7 +106,7 @@ pub fn run(args: &TrainArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     }
     eprintln!("armgym train: run directory {}", run_dir.display());
     if args.resume.is_some() {
-        if let Some(c) = armgym_rl::trainer::latest_checkpoint(&run_dir) {
+        if let Some(c) = armgym_rl::latest_checkpoint(&run_dir) {
             if !c.join("replay.bin").is_file() {
                 eprintln!(
                     "armgym train: note: {} holds no replay buffer (training.save_replay = false): \

@@ -17,8 +17,8 @@ use armgym_env::rayon;
 use armgym_rl::burn::module::Module;
 use armgym_rl::burn::optim::GradientsParams;
 use armgym_rl::burn::tensor::{Distribution, Tensor};
-use armgym_rl::mlp::{Mlp, NetArch};
 use armgym_rl::{default_device, rng_from_seed};
+use armgym_rl::{Mlp, NetArch};
 
 fn main() {
     let reps: usize = std::env::args()
@@ -83,7 +83,7 @@ fn main() {
         }
     };
     if warm {
-        armgym_rl::warm_pool::with_warm_workers(probe);
+        armgym_rl::with_warm_workers(probe);
     } else {
         rayon::scope(|_| probe());
     }

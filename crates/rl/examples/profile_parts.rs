@@ -9,12 +9,12 @@
 
 use std::time::Instant;
 
-use armgym_rl::adam::FusedAdam;
 use armgym_rl::burn::module::Module;
 use armgym_rl::burn::optim::{AdamConfig, GradientsParams};
 use armgym_rl::burn::tensor::{Distribution, Tensor};
-use armgym_rl::mlp::{Mlp, NetArch};
+use armgym_rl::FusedAdam;
 use armgym_rl::{default_device, polyak_update, rng_from_seed};
+use armgym_rl::{Mlp, NetArch};
 
 fn process_cpu_ns() -> u64 {
     let mut cpu = 0;

@@ -9,7 +9,7 @@
 
 use std::time::Instant;
 
-use armgym_rl::noise::fill_uniform;
+use armgym_rl::fill_uniform;
 use armgym_rl::{
     default_device, rng_from_seed, Batch, Ddpg, DdpgConfig, OffPolicyAlgorithm, Sac, SacConfig,
     Td3, Td3Config,
@@ -115,7 +115,7 @@ fn main() {
         time(&mut sac, updates);
     };
     if inside {
-        armgym_rl::warm_pool::with_warm_workers(run);
+        armgym_rl::with_warm_workers(run);
     } else {
         run();
     }

@@ -52,6 +52,30 @@ pub enum RlError {
     },
 }
 
+/// What can stop a training run.
+#[derive(Debug, thiserror::Error)]
+pub enum TrainError {
+    /// An update failed (a non-finite loss), at this environment time step.
+    #[error("at time step {step}: {source}")]
+    Update {
+        /// The environment time step.
+        step: u64,
+        /// The agent's error.
+        source: RlError,
+    },
+    /// Anything else of the agent crate (files, shapes).
+    #[error(transparent)]
+    Rl(#[from] RlError),
+    /// A log or checkpoint file.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+}
+
 /// Shorthand for results of this crate.
 pub type Result<T> = std::result::Result<T, RlError>;
 

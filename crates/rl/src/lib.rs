@@ -1,14 +1,39 @@
 //! Off-policy deep reinforcement learning for goal-conditioned reaching: DDPG, TD3 and SAC,
 //! each optionally with hindsight experience replay, on Burn 0.22.1 (CPU backend Flex).
 //!
-//! - [`vec_env`]: the interface the agents need from an environment ([`VecEnv`]).
-//! - Networks, one per file: [`mlp`], [`actor`] (deterministic tanh actor), [`critic`]
-//!   (`n` Q-networks), [`gaussian`] (SAC's squashed Gaussian), [`temperature`] (SAC's α).
-//! - Experience: [`replay`] (struct-of-arrays buffer, N interleaved environments) and [`her`]
-//!   (goal relabelling at sample time).
-//! - Algorithms, one update function each: [`ddpg`] (Eq. 4.24), [`td3`] (4.25–4.26), [`sac`]
-//!   (4.27–4.31), behind the [`Agent`] and [`OffPolicyAlgorithm`] traits of [`algorithm`].
-//! - [`polyak`], [`record`] (atomic `.bpk` files), [`rng`] (seeded, checkpointable), [`noise`].
+//! # Map
+//!
+//! The folders are the design; every module is private and the public API is re-exported
+//! here.
+//!
+//! - `goal_env/`: the interface the agents need from an environment ([`GoalVecEnv`], its sizes
+//!   [`GoalEnvSpec`], the buffers [`GoalObs`] and [`StepBuffers`]) and its implementation for
+//!   armgym-env's reach tasks ([`ReachVecEnv`]).
+//! - `algorithms/`: the [`Agent`] and [`OffPolicyAlgorithm`] traits; `core.rs`, what every
+//!   agent has (sizes, RNG, counters, schedules, exploration, timings); one update rule per
+//!   file — `td3.rs` ([`Td3`], SPEC Eq. 4.25–4.26), `ddpg.rs` ([`Ddpg`], Eq. 4.24: a TD3 built
+//!   from a [`DdpgConfig`]), `sac.rs` ([`Sac`], Eq. 4.27–4.31); `config.rs`, the settings the
+//!   three configurations share ([`AgentConfig`]); exploration `noise.rs`, `lr_schedule.rs`,
+//!   `schedule.rs` ([`TrainFreq`], [`Schedule`]).
+//! - `nets/`: one network per file (`mlp.rs`, `actor.rs`, `critic.rs`, `gaussian.rs`,
+//!   `temperature.rs`), `actor_critic.rs` (the one network set of all three agents: actor,
+//!   critics, their targets — a target actor for DDPG and TD3 — and optimizers; saved, loaded
+//!   and Polyak-averaged there), `polyak.rs`, the fused `adam.rs` step, `tensors.rs`.
+//! - `buffers/`: `replay.rs` ([`ReplayBuffer`], struct of arrays, N interleaved environments)
+//!   and `her.rs` ([`HerSampler`], goal relabelling at sample time, a sampling plug-in).
+//! - `train/`: `trainer.rs` ([`Trainer`], the loop), `rollout.rs` (the collection step),
+//!   `evaluation.rs` ([`evaluate`], [`Scores`], [`run_episode`]), `checkpoint.rs`
+//!   ([`latest_checkpoint`], save and resume), `stats.rs` (the 100-episode statistics),
+//!   `summary.rs` ([`TrainSummary`], THESIS_CODE §2.2), `hooks.rs` ([`TrainHooks`]: a caller
+//!   observes a run without editing the loop).
+//! - `logging/`: [`RunLogger`] (`progress.csv`, `eval.csv`, TensorBoard) over `csv.rs` and
+//!   `tensorboard.rs`.
+//! - `parallel/`: performance plumbing, no numbers change with it: `warm_pool.rs`
+//!   ([`with_warm_workers`]), `halves.rs`, `denormals.rs`.
+//! - [`schema`] (the experiment file's `[agent]`, `[training]`, `[logging]`) and [`run`] (an
+//!   experiment resolved, trained, resumed or loaded): the two public modules, the front door
+//!   the CLI uses.
+//! - `rng.rs` ([`AgentRng`], seeded, checkpointable), `record.rs` (atomic files), `error.rs`.
 //!
 //! Everything random (initialisation, exploration, target smoothing, SAC's reparameterisation,
 //! replay sampling) is drawn from [`AgentRng`]s seeded by the caller; Burn's device RNG is
@@ -33,7 +58,7 @@
 //!   `LinearConfig::new(d_in, d_out).init(&device)` initialises from Burn's global device RNG
 //!   (Kaiming-uniform with gain 1/√3, i.e. U(±1/√fan_in), PyTorch's default); to control the
 //!   seed we build `Linear { weight: Param::from_data(TensorData::new(w, [d_in, d_out]), &dev),
-//!   bias: Some(Param::from_data(..)) }` ourselves ([`mlp::init_linear`]). The weight is
+//!   bias: Some(Param::from_data(..)) }` ourselves (`nets/mlp.rs`, `init_linear`). The weight is
 //!   stored `[d_in, d_out]`, the transpose of PyTorch's; `forward` computes `x·W + b`.
 //! - **Forward and backward.** Build the module on the autodiff device, feed it tensors from
 //!   `Tensor::from_data(TensorData::new(vec, [rows, cols]), &device)`; a reduction
@@ -49,7 +74,7 @@
 //!   returns the module (cloning a module is cheap: parameters are reference-counted tensors).
 //!   Burn's default ε is 1e-5; PyTorch's (and so SB3's) is 1e-8, applied the same way (after
 //!   bias correction). One optimizer per trained module: actor, critics, SAC's temperature.
-//!   The agents use [`adam::FusedAdam`], an `Optimizer` with Burn's `AdamState` that does
+//!   The agents use [`FusedAdam`], an `Optimizer` with Burn's `AdamState` that does
 //!   Burn's Adam arithmetic in one pass over each parameter's values instead of a dozen
 //!   whole-tensor operations (bit-identical, tested; timed in `examples/profile_parts.rs`).
 //! - **Target networks.** `module.valid()` is a copy on the device without autodiff (same
@@ -60,7 +85,7 @@
 //!   `τ·θ + (1 − τ)·θ'` ([`polyak_update`]).
 //! - **Records (`.bpk`).** `module.clone().into_record().into_bytes()` gives the burnpack bytes
 //!   (`Bytes` dereferences to `[u8]`); written to `path.tmp`, synced and renamed, the save is
-//!   atomic ([`record::save_module`]; `Module::save_file` writes in place). Loading:
+//!   atomic (`record.rs`; `Module::save_file` writes in place). Loading:
 //!   `ModuleRecord::load(path)` then `module.try_load_record(record)`, which checks every shape
 //!   and restores the saved `ParamId`s, so an optimizer state saved with
 //!   `ModuleOptimizer::into_bytes()` and loaded with `optim.from_bytes(Bytes::from_bytes_vec(v))`
@@ -68,53 +93,61 @@
 
 #![warn(missing_docs)]
 
-pub mod actor;
-mod actor_critic;
-pub mod adam;
-pub mod algorithm;
-pub mod critic;
-pub mod ddpg;
-pub mod denormals;
-pub mod error;
-pub mod gaussian;
-mod halves;
-pub mod her;
-pub mod lr_schedule;
-pub mod mlp;
-pub mod noise;
+mod algorithms;
+mod buffers;
+mod error;
+mod goal_env;
+mod logging;
+mod nets;
 #[cfg(test)]
 mod numpy_reference;
-pub mod polyak;
-pub mod reach;
-pub mod record;
-pub mod replay;
-pub mod rng;
+mod parallel;
+mod record;
+mod rng;
 pub mod run;
-pub mod sac;
 pub mod schema;
-pub mod td3;
-pub mod temperature;
-pub mod tensorboard;
-pub mod tensors;
-pub mod trainer;
-pub mod vec_env;
-pub mod warm_pool;
+mod train;
 
-pub use algorithm::{
-    ActorWeights, Agent, AgentState, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
+pub use algorithms::config::{AgentConfig, CommonSettings};
+pub use algorithms::core::{AgentState, AGENT_STATE_FILE};
+pub use algorithms::ddpg::{Ddpg, DdpgConfig};
+pub use algorithms::lr_schedule::LrSchedule;
+pub use algorithms::noise::{explore, fill_normal, fill_uniform};
+pub use algorithms::sac::{Sac, SacConfig};
+pub use algorithms::td3::{Td3, Td3Config, Td3Variant};
+pub use algorithms::{
+    ActorWeights, Agent, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
 };
-pub use ddpg::{Ddpg, DdpgConfig};
+pub use buffers::her::{GoalSelection, HerConfig, HerSampler};
+pub use buffers::replay::{Batch, ReplayBuffer};
+pub use error::TrainError;
 pub use error::{Result, RlError};
-pub use her::{GoalSelection, HerConfig, HerSampler};
-pub use lr_schedule::LrSchedule;
-pub use mlp::{Activation, NetArch};
-pub use polyak::polyak_update;
-pub use replay::{Batch, ReplayBuffer};
+pub use goal_env::reach::ReachVecEnv;
+pub use goal_env::{GoalEnvSpec, GoalObs, GoalVecEnv, StepBuffers};
+pub use logging::tensorboard::{read_scalars as read_tensorboard_scalars, EventWriter};
+pub use logging::RunLogger;
+pub use nets::actor::Actor;
+pub use nets::adam::FusedAdam;
+pub use nets::critic::Critic;
+pub use nets::gaussian::GaussianActor;
+pub use nets::mlp::{Activation, Mlp, NetArch};
+pub use nets::polyak::polyak_update;
+pub use nets::temperature::EntCoef;
+pub use parallel::denormals::{flush_denormals, flushes_denormals};
+pub use parallel::warm_pool::with_warm_workers;
+pub use record::write_atomic;
 pub use rng::{rng_from_seed, AgentRng, RngState};
-pub use sac::{Sac, SacConfig};
-pub use td3::{Td3, Td3Config};
-pub use temperature::EntCoef;
-pub use vec_env::{EnvSpec, GoalObs, StepBuffers, VecEnv};
+pub use train::checkpoint::{
+    latest_checkpoint, Checkpointer, TrainerState, BURN_VERSION, POLICY_DIR,
+};
+pub use train::evaluation::{
+    evaluate, evaluate_with, run_episode, Episode, EpisodeEnv, EpisodeRow, EvalActions, PolicyFn,
+    Scores,
+};
+pub use train::hooks::{EvalEvent, NoHooks, RolloutEvent, StepEvent, TrainHooks};
+pub use train::stats::EpisodeStats;
+pub use train::summary::{summarize, LogRow, TimeBreakdown, TrainSummary};
+pub use train::trainer::{Trainer, TrainerConfig};
 
 /// Re-export of the Burn version this crate is built on.
 pub use burn;

@@ -5,13 +5,13 @@
 use burn::tensor::Device;
 use serde::Deserialize;
 
-use crate::actor::Actor;
-use crate::actor_critic::DeterministicNets;
-use crate::algorithm::OffPolicyAlgorithm;
-use crate::critic::Critic;
-use crate::mlp::{linear_from_values, Activation, Mlp};
-use crate::replay::Batch;
-use crate::tensors::to_vec;
+use crate::algorithms::td3::Td3;
+use crate::algorithms::OffPolicyAlgorithm;
+use crate::buffers::replay::Batch;
+use crate::nets::actor::Actor;
+use crate::nets::critic::Critic;
+use crate::nets::mlp::{linear_from_values, Activation, Mlp};
+use crate::nets::tensors::to_vec;
 
 /// One affine layer, `w` row-major `in × out` (Burn's layout).
 #[derive(Deserialize)]
@@ -172,11 +172,12 @@ pub fn check_updates(agent: &mut dyn OffPolicyAlgorithm, case: &Case) {
 
 /// Checks every parameter of actor, critics and their targets against the reference's after
 /// its last update.
-pub fn check_final(nets: &DeterministicNets, case: &Case) {
+pub fn check_final(agent: &Td3, case: &Case) {
+    let nets = agent.nets();
     let want = &case.after;
     assert_net(&nets.actor.net, &want.actor, 1e-5, "actor");
     assert_net(
-        &nets.actor_target.net,
+        &nets.target_actor().net,
         &want.actor_target,
         1e-5,
         "actor target",

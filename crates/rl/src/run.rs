@@ -7,11 +7,15 @@ use std::sync::Arc;
 
 use armgym_env::{Experiment, RewardKind};
 
-use crate::algorithm::{ActorWeights, OffPolicyAlgorithm};
-use crate::reach::ReachVecEnv;
+use crate::algorithms::{ActorWeights, OffPolicyAlgorithm};
+use crate::error::TrainError;
+use crate::goal_env::reach::ReachVecEnv;
+use crate::goal_env::GoalVecEnv;
 use crate::schema::RunConfig;
-use crate::trainer::{latest_checkpoint, TrainError, TrainSummary, Trainer, TrainerConfig};
-use crate::vec_env::VecEnv;
+use crate::train::checkpoint::{latest_checkpoint, POLICY_DIR};
+use crate::train::hooks::{NoHooks, TrainHooks};
+use crate::train::summary::TrainSummary;
+use crate::train::trainer::{Trainer, TrainerConfig};
 
 /// A resolved experiment: the document (overrides applied), the robot and environment, and
 /// the agents' sections.
@@ -146,12 +150,12 @@ pub fn build_agent(
 
 /// Sets the size of rayon's global pool (environments and Burn's CPU backend) once, and makes
 /// its workers and the calling thread flush subnormal floats to zero
-/// ([`crate::denormals::flush_denormals`]: Adam's decaying moments would otherwise slow the
+/// ([`crate::parallel::denormals::flush_denormals`]: Adam's decaying moments would otherwise slow the
 /// updates several times over). `threads = 0` keeps rayon's default size.
 pub fn set_threads(threads: usize) {
-    crate::denormals::flush_denormals();
+    crate::parallel::denormals::flush_denormals();
     let mut pool = armgym_env::rayon::ThreadPoolBuilder::new()
-        .start_handler(|_| crate::denormals::flush_denormals());
+        .start_handler(|_| crate::parallel::denormals::flush_denormals());
     if threads > 0 {
         pool = pool.num_threads(threads);
     }
@@ -165,7 +169,7 @@ pub fn set_threads(threads: usize) {
 /// the caller's: each parallel section (the critic heads, the environments) is then split
 /// among the pool's own threads instead of handed to them and waited for, which made a
 /// one-thread TD3 update about 40 % slower (results/bench/train.md) — and the pool's other
-/// workers poll for work instead of sleeping ([`crate::warm_pool`]).
+/// workers poll for work instead of sleeping ([`crate::parallel::warm_pool`]).
 ///
 /// # Errors
 /// [`TrainError`] (a non-finite loss names the time step), or a configuration message.
@@ -175,8 +179,23 @@ pub fn train(
     resume: bool,
     progress: bool,
 ) -> Result<TrainSummary, RunError> {
-    crate::warm_pool::with_warm_workers(|| {
-        train_on_this_thread(resolved, run_dir, resume, progress)
+    train_with_hooks(resolved, run_dir, resume, progress, &mut NoHooks)
+}
+
+/// [`train`], telling `hooks` of every step, collection round, evaluation and checkpoint
+/// ([`TrainHooks`]; they run on the training thread, hence `Send`).
+///
+/// # Errors
+/// As [`train`].
+pub fn train_with_hooks(
+    resolved: &Resolved,
+    run_dir: &Path,
+    resume: bool,
+    progress: bool,
+    hooks: &mut (dyn TrainHooks + Send),
+) -> Result<TrainSummary, RunError> {
+    crate::parallel::warm_pool::with_warm_workers(|| {
+        train_on_this_thread(resolved, run_dir, resume, progress, hooks)
     })
 }
 
@@ -186,6 +205,7 @@ fn train_on_this_thread(
     run_dir: &Path,
     resume: bool,
     progress: bool,
+    hooks: &mut dyn TrainHooks,
 ) -> Result<TrainSummary, RunError> {
     let spec = env_spec(resolved).map_err(RunError::Config)?;
     let t = &resolved.run.training;
@@ -229,7 +249,7 @@ fn train_on_this_thread(
         eval_env.as_mut(),
         checkpoint.as_deref(),
     )?;
-    Ok(trainer.train()?)
+    Ok(trainer.train_with_hooks(hooks)?)
 }
 
 /// Loads the newest checkpoint's agent of a run directory, with its resolved experiment; a run
@@ -270,7 +290,7 @@ pub fn load_run(
         }
         dir
     } else {
-        run_dir.join(crate::trainer::POLICY_DIR)
+        run_dir.join(POLICY_DIR)
     };
     let file = dir.join(actor.file());
     if !file.is_file() {

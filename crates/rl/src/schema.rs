@@ -33,7 +33,8 @@ use std::path::PathBuf;
 use burn::tensor::Device;
 use serde::{Deserialize, Serialize};
 
-use crate::algorithm::OffPolicyAlgorithm;
+use crate::algorithms::config::AgentConfig;
+use crate::algorithms::OffPolicyAlgorithm;
 use crate::{Ddpg, DdpgConfig, HerConfig, Sac, SacConfig, Td3, Td3Config};
 
 /// The configured algorithm.
@@ -198,6 +199,19 @@ fn section<T: serde::de::DeserializeOwned + Serialize + Default>(
     }
 }
 
+/// An algorithm's `[agent]` keys over its preset (the thesis's values or SB3's defaults),
+/// range-checked: the one path every algorithm's configuration is read through.
+fn agent_config<C: AgentConfig>(
+    thesis: bool,
+    keys: &toml::Table,
+    algorithm: &str,
+) -> Result<C, String> {
+    let base = if thesis { C::thesis() } else { C::default() };
+    let c: C = overlay(base, keys).map_err(|e| format!("[agent] ({algorithm}): {e}"))?;
+    AgentConfig::validate(&c).map_err(|e| format!("[agent]: {e}"))?;
+    Ok(c)
+}
+
 impl RunConfig {
     /// Reads the `agent`, `training` and `logging` sections (as kept by
     /// `armgym_env::Experiment::agent_sections`).
@@ -237,38 +251,10 @@ impl RunConfig {
                 ))
             }
         };
-        let err = |e: String| format!("[agent] ({algorithm}): {e}");
         let algorithm = match algorithm.as_str() {
-            "td3" => {
-                let base = if thesis {
-                    Td3Config::thesis()
-                } else {
-                    Td3Config::default()
-                };
-                let c: Td3Config = overlay(base, &keys).map_err(err)?;
-                c.validate().map_err(|e| format!("[agent]: {e}"))?;
-                AlgorithmConfig::Td3(c)
-            }
-            "ddpg" => {
-                let base = if thesis {
-                    DdpgConfig::thesis()
-                } else {
-                    DdpgConfig::default()
-                };
-                let c: DdpgConfig = overlay(base, &keys).map_err(err)?;
-                c.validate().map_err(|e| format!("[agent]: {e}"))?;
-                AlgorithmConfig::Ddpg(c)
-            }
-            "sac" => {
-                let base = if thesis {
-                    SacConfig::thesis()
-                } else {
-                    SacConfig::default()
-                };
-                let c: SacConfig = overlay(base, &keys).map_err(err)?;
-                c.validate().map_err(|e| format!("[agent]: {e}"))?;
-                AlgorithmConfig::Sac(c)
-            }
+            "td3" => AlgorithmConfig::Td3(agent_config(thesis, &keys, "td3")?),
+            "ddpg" => AlgorithmConfig::Ddpg(agent_config(thesis, &keys, "ddpg")?),
+            "sac" => AlgorithmConfig::Sac(agent_config(thesis, &keys, "sac")?),
             other => {
                 return Err(format!(
                     "agent.algorithm: expected \"td3\", \"ddpg\" or \"sac\", got \"{other}\""

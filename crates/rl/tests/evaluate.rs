@@ -4,10 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
-use armgym_rl::reach::ReachVecEnv;
 use armgym_rl::run;
-use armgym_rl::trainer::{evaluate_with, EpisodeRow};
+use armgym_rl::ReachVecEnv;
 use armgym_rl::RlError;
+use armgym_rl::{evaluate_with, EpisodeRow};
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")

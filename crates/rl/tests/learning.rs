@@ -1,13 +1,13 @@
 //! Learning smoke tests: each algorithm learns a small goal-conditioned point-reaching task
-//! (implemented here, through the `VecEnv` trait) from a seed, within a few thousand updates,
+//! (implemented here, through the `GoalVecEnv` trait) from a seed, within a few thousand updates,
 //! and ends far better than it started.
 
-use armgym_rl::vec_env::{EnvSpec, GoalObs, StepBuffers, VecEnv};
 use armgym_rl::{
     default_device, rng_from_seed, Activation, AgentRng, Batch, Ddpg, DdpgConfig, HerConfig,
     HerSampler, NetArch, OffPolicyAlgorithm, ReplayBuffer, Sac, SacConfig, Td3, Td3Config,
     TrainFreq,
 };
+use armgym_rl::{GoalEnvSpec, GoalObs, GoalVecEnv, StepBuffers};
 use rand::Rng;
 
 /// A point in the plane moves by `STEP · a` (a ∈ [−1, 1]²) towards a goal; start and goal
@@ -59,9 +59,9 @@ fn distance(a: &[f32], b: &[f32]) -> f32 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
 }
 
-impl VecEnv for PointReach {
-    fn spec(&self) -> EnvSpec {
-        EnvSpec {
+impl GoalVecEnv for PointReach {
+    fn spec(&self) -> GoalEnvSpec {
+        GoalEnvSpec {
             num_envs: self.n,
             obs_dim: 2,
             goal_dim: 2,

@@ -2,7 +2,7 @@
 //! trains exactly as one with the rate · p held constant (actor, critics and SAC's temperature
 //! alike), and at the end of a run (p = 0) it no longer changes.
 
-use armgym_rl::algorithm::OffPolicyAlgorithm;
+use armgym_rl::OffPolicyAlgorithm;
 use armgym_rl::{
     default_device, rng_from_seed, Batch, Ddpg, DdpgConfig, LrSchedule, NetArch, Sac, SacConfig,
     Td3, Td3Config,
@@ -15,7 +15,7 @@ fn batch(seed: u64) -> Batch {
     let mut b = Batch::new(32, OBS, ACT);
     let mut rng = rng_from_seed(seed);
     for v in [&mut b.obs, &mut b.next_obs, &mut b.actions, &mut b.rewards] {
-        armgym_rl::noise::fill_uniform(&mut rng, v);
+        armgym_rl::fill_uniform(&mut rng, v);
     }
     b
 }

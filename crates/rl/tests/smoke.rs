@@ -19,11 +19,11 @@
 
 use std::path::PathBuf;
 
-use armgym_rl::noise::fill_uniform;
-use armgym_rl::reach::ReachVecEnv;
+use armgym_rl::fill_uniform;
 use armgym_rl::run;
-use armgym_rl::trainer::{evaluate, EvalActions};
-use armgym_rl::{rng_from_seed, GoalObs, StepBuffers, VecEnv};
+use armgym_rl::ReachVecEnv;
+use armgym_rl::{evaluate, EvalActions};
+use armgym_rl::{rng_from_seed, GoalObs, GoalVecEnv, StepBuffers};
 
 /// Seed of the evaluation targets (not the training seed).
 const EVAL_SEED: u64 = 2024;

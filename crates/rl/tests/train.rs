@@ -4,10 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
-use armgym_rl::reach::ReachVecEnv;
+use armgym_rl::latest_checkpoint;
 use armgym_rl::run::{self, Resolved};
 use armgym_rl::schema::apply_override;
-use armgym_rl::trainer::latest_checkpoint;
+use armgym_rl::ReachVecEnv;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -181,7 +181,7 @@ fn checkpoint_and_resume_keep_the_counters_and_the_agent() {
         .next()
         .unwrap()
         .unwrap();
-    let scalars = armgym_rl::tensorboard::read_scalars(&std::fs::read(tb.path()).unwrap()).unwrap();
+    let scalars = armgym_rl::read_tensorboard_scalars(&std::fs::read(tb.path()).unwrap()).unwrap();
     for tag in [
         "rollout/success_rate",
         "rollout/ep_rew_mean",
@@ -221,7 +221,7 @@ fn checkpoint_and_resume_keep_the_counters_and_the_agent() {
     let mut act_t = vec![0.0; 15];
     t.act(&obs, true, &mut act_t).unwrap();
     assert_ne!(act_t, act1, "the target actor lags the trained one");
-    let policy = dir.join(armgym_rl::trainer::POLICY_DIR);
+    let policy = dir.join(armgym_rl::POLICY_DIR);
     for (which, want) in [
         (armgym_rl::ActorWeights::Online, &act1),
         (armgym_rl::ActorWeights::Target, &act_t),
@@ -327,7 +327,7 @@ fn a_run_resumed_from_a_checkpoint_with_its_buffer_is_the_uninterrupted_run() {
         let spec = run::env_spec(&full).unwrap();
         let env = ReachVecEnv::new(spec, 1, 0);
         let obs: Vec<f32> = (0..12 * 5).map(|i| (i as f32 * 0.61).cos() * 0.3).collect();
-        let policy = armgym_rl::trainer::POLICY_DIR;
+        let policy = armgym_rl::POLICY_DIR;
         for which in [
             armgym_rl::ActorWeights::Online,
             armgym_rl::ActorWeights::Target,

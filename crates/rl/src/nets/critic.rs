@@ -5,11 +5,11 @@ use burn::module::Module;
 use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Tensor};
 
-use crate::algorithm::step_in_place;
+use crate::algorithms::core::step_in_place;
 use crate::error::Result;
-use crate::mlp::{Mlp, NetArch};
+use crate::nets::mlp::{Mlp, NetArch};
+use crate::parallel::warm_pool::for_each_mut;
 use crate::rng::AgentRng;
-use crate::warm_pool::for_each_mut;
 
 /// `n` critics `Q_i(s, a) = MLP_i([s, a])` (SB3 `ContinuousCritic`, `n_critics` heads).
 /// `Critic::default()` has no heads, a placeholder.
@@ -62,13 +62,13 @@ impl Critic {
 
     /// `min_i Q_i(s, a)` (`B × 1`): the clipped double-Q estimate, for inputs without gradients
     /// (the targets; see [`Critic::min_q_in_turn`] for the others). The heads are evaluated in
-    /// parallel on rayon's pool ([`crate::warm_pool::for_each_mut`]; in turn when it has one
-    /// thread), each on a thread that flushes subnormals to zero ([`crate::denormals`]); the result does not depend on the thread count.
+    /// parallel on rayon's pool ([`crate::parallel::warm_pool::for_each_mut`]; in turn when it has one
+    /// thread), each on a thread that flushes subnormals to zero ([`crate::parallel::denormals`]); the result does not depend on the thread count.
     pub fn min_q(&self, obs: Tensor<2>, actions: Tensor<2>) -> Tensor<2> {
         let input = Tensor::cat(vec![obs, actions], 1);
         let mut heads: Vec<&Mlp> = self.q_nets.iter().collect();
         for_each_mut(&mut heads, &|q: &mut &Mlp| {
-            crate::denormals::flush_denormals();
+            crate::parallel::denormals::flush_denormals();
             q.forward(input.clone())
         })
         .into_iter()
@@ -93,7 +93,7 @@ impl Critic {
     /// head `i`'s parameters enter only its own term, so their gradient is that term's, and Adam
     /// works per parameter. The heads build separate autodiff graphs and run in parallel on
     /// rayon's pool (in turn when it has one thread), each on a thread that flushes subnormals
-    /// to zero ([`crate::denormals`]), with the same numbers either way.
+    /// to zero ([`crate::parallel::denormals`]), with the same numbers either way.
     ///
     /// `check` reads each head's loss before its step and refuses a non-finite one (its error
     /// is returned and that head is left as it was). `y` must carry no gradient.
@@ -124,7 +124,7 @@ impl Critic {
          -> Result<f32> {
             // Whichever thread runs a head treats subnormals as training does (denormals.rs),
             // so the numbers do not depend on where rayon puts it.
-            crate::denormals::flush_denormals();
+            crate::parallel::denormals::flush_denormals();
             let loss = (q.forward(input.clone()) - y.clone())
                 .square()
                 .mean()
@@ -143,8 +143,8 @@ mod tests {
     use burn::tensor::Distribution;
 
     use super::*;
-    use crate::actor_critic::adam;
     use crate::error::RlError;
+    use crate::nets::actor_critic::adam;
     use crate::rng::rng_from_seed;
 
     fn weights(critic: &Critic) -> Vec<f32> {
@@ -276,7 +276,7 @@ mod tests {
         let y = Tensor::<2>::full([4, 1], f32::NAN, &inner).autodiff();
         let err = critic
             .fit(&mut [adam(1e-8)], (obs, actions), y, 1.0, 1e-2, |loss| {
-                crate::algorithm::finite_loss(loss, "TD3", "critic", 7)
+                crate::algorithms::finite_loss(loss, "TD3", "critic", 7)
             })
             .unwrap_err();
         assert!(

@@ -1,25 +1,29 @@
 //! TD3, twin delayed DDPG (Fujimoto et al. 2018; SPEC Eq. 4.25–4.26): target policy smoothing
 //! with clipped noise, clipped double Q, and actor and target updates every `policy_delay`
-//! critic updates. Follows SB3 2.2.1's `TD3.train`.
+//! critic updates. Follows SB3 2.2.1's `TD3.train`. DDPG is this update with its own
+//! configuration ([`crate::DdpgConfig`], `ddpg.rs`), as SB3 writes `class DDPG(TD3)`.
 
 use std::path::Path;
 
+use burn::module::Module;
 use burn::tensor::Device;
 use serde::{Deserialize, Serialize};
 
-use crate::actor_critic::DeterministicNets;
-use crate::algorithm::{
-    check_batch, finite_loss, finite_value, normal_matrix, require, rows_of, step_in_place,
-    ActorWeights, Agent, AgentState, BatchTensors, Lap, Losses, OffPolicyAlgorithm, Schedule,
-    TrainFreq, UpdateTimes,
+use crate::algorithms::config::{common_settings, require, AgentConfig, CommonSettings};
+use crate::algorithms::core::{
+    agent_from_core, algorithm_from_core, check_batch, finite_loss, finite_value, normal_matrix,
+    step_in_place, AgentCore, BatchTensors, Lap,
 };
+use crate::algorithms::lr_schedule::LrSchedule;
+use crate::algorithms::{ActorWeights, Agent, Losses, OffPolicyAlgorithm, TrainFreq};
+use crate::buffers::replay::Batch;
 use crate::error::Result;
-use crate::halves;
-use crate::lr_schedule::{LrSchedule, ScheduledRate};
-use crate::mlp::NetArch;
-use crate::noise::{explore, fill_uniform};
-use crate::replay::Batch;
-use crate::rng::{rng_from_seed, AgentRng};
+use crate::nets::actor::Actor;
+use crate::nets::actor_critic::ActorCriticNets;
+use crate::nets::critic::Critic;
+use crate::nets::mlp::NetArch;
+use crate::nets::tensors::{matrix, write_into};
+use crate::parallel::halves;
 
 /// TD3 hyperparameters. [`Default`] gives SB3 2.2.1's defaults; [`Td3Config::thesis`] the
 /// published runs' settings (THESIS_CODE §2.1).
@@ -97,10 +101,10 @@ impl Default for Td3Config {
     }
 }
 
-impl Td3Config {
+impl AgentConfig for Td3Config {
     /// The published runs (THESIS_CODE §2.1): SB3 defaults with γ = 0.95, batch 256,
     /// `[256, 256, 256]` and Gaussian action noise σ = 0.1.
-    pub fn thesis() -> Self {
+    fn thesis() -> Self {
         Self {
             gamma: 0.95,
             batch_size: 256,
@@ -110,24 +114,11 @@ impl Td3Config {
         }
     }
 
-    /// Checks every value's range.
-    pub fn validate(&self) -> Result<()> {
-        require(self.learning_rate > 0.0, || {
-            "learning_rate must be positive".into()
-        })?;
-        require(self.batch_size > 0, || {
-            "batch_size must be at least 1".into()
-        })?;
-        require((0.0..=1.0).contains(&self.tau), || {
-            "tau must be in [0, 1]".into()
-        })?;
-        require((0.0..=1.0).contains(&self.gamma), || {
-            "gamma must be in [0, 1]".into()
-        })?;
-        require(
-            self.gradient_steps >= 1 || self.gradient_steps == -1,
-            || "gradient_steps must be at least 1, or -1".into(),
-        )?;
+    fn common(&self) -> CommonSettings {
+        common_settings!(self)
+    }
+
+    fn validate_own(&self) -> Result<()> {
         require(self.policy_delay >= 1, || {
             "policy_delay must be at least 1".into()
         })?;
@@ -137,172 +128,152 @@ impl Td3Config {
         require(self.target_noise_clip >= 0.0, || {
             "target_noise_clip must be non-negative".into()
         })?;
-        require(self.n_critics >= 1, || {
-            "n_critics must be at least 1".into()
-        })?;
-        require(self.action_noise.is_none_or(|s| s >= 0.0), || {
-            "action_noise must be non-negative".into()
-        })?;
-        require((0.0..=1.0).contains(&self.random_action_prob), || {
-            "random_action_prob must be in [0, 1]".into()
-        })?;
         require(self.action_l2 >= 0.0, || {
             "action_l2 must be non-negative".into()
-        })?;
-        require(self.obs_clip.is_none_or(|c| c > 0.0), || {
-            "obs_clip must be positive".into()
         })
     }
 }
 
-/// A TD3 agent.
+impl Td3Config {
+    /// [`AgentConfig::thesis`].
+    pub fn thesis() -> Self {
+        <Self as AgentConfig>::thesis()
+    }
+
+    /// [`AgentConfig::validate`].
+    pub fn validate(&self) -> Result<()> {
+        <Self as AgentConfig>::validate(self)
+    }
+}
+
+/// A configuration a [`Td3`] is built from: TD3's own, or DDPG's ([`crate::DdpgConfig`]).
+pub trait Td3Variant: AgentConfig {
+    /// The algorithm's name in errors and checkpoints (`"TD3"`, `"DDPG"`).
+    const NAME: &'static str;
+
+    /// The TD3 settings that run this configuration.
+    fn to_td3(&self) -> Td3Config;
+}
+
+impl Td3Variant for Td3Config {
+    const NAME: &'static str = "TD3";
+
+    fn to_td3(&self) -> Td3Config {
+        self.clone()
+    }
+}
+
+/// A TD3 agent (or, built from a [`crate::DdpgConfig`], a DDPG agent).
 pub struct Td3 {
     config: Td3Config,
-    obs_dim: usize,
-    act_dim: usize,
-    nets: DeterministicNets,
-    rng: AgentRng,
-    n_updates: u64,
-    /// The learning rate of every optimizer, with its schedule.
-    lr: ScheduledRate,
-    times: UpdateTimes,
+    core: AgentCore,
+    nets: ActorCriticNets<Actor>,
 }
 
 impl Td3 {
     /// A fresh agent for flat observations of `obs_dim` and actions of `act_dim` on `device`
     /// (autodiff is enabled on it for training), everything random drawn from `seed`.
-    pub fn new(
-        config: Td3Config,
+    pub fn new<C: Td3Variant>(
+        config: C,
         obs_dim: usize,
         act_dim: usize,
         seed: u64,
         device: &Device,
     ) -> Result<Self> {
         config.validate()?;
-        let mut rng = rng_from_seed(seed);
-        let nets = DeterministicNets::new(
+        let config = config.to_td3();
+        let common = config.common();
+        let mut core = AgentCore::new(C::NAME, &common, obs_dim, act_dim, seed);
+        let nets = ActorCriticNets::new(
             obs_dim,
             act_dim,
-            config.n_critics,
-            &config.net_arch,
-            config.adam_epsilon,
+            common.n_critics,
+            &common.net_arch,
+            common.adam_epsilon,
+            true,
             device,
-            &mut rng,
+            &mut core.rng,
         );
-        let lr = ScheduledRate::new(config.learning_rate, config.learning_rate_schedule);
-        Ok(Self {
-            config,
-            obs_dim,
-            act_dim,
-            nets,
-            rng,
-            n_updates: 0,
-            lr,
-            times: UpdateTimes::default(),
-        })
+        Ok(Self { config, core, nets })
     }
 
-    /// The configuration.
+    /// The configuration (for DDPG: the TD3 settings that run it).
     pub fn config(&self) -> &Td3Config {
         &self.config
     }
 
     /// The actor `μ`.
-    pub fn actor(&self) -> &crate::actor::Actor {
+    pub fn actor(&self) -> &Actor {
         &self.nets.actor
     }
 
     /// The critics `Q_i`.
-    pub fn critic(&self) -> &crate::critic::Critic {
+    pub fn critic(&self) -> &Critic {
         &self.nets.critic
+    }
+
+    /// Every network and optimizer.
+    #[cfg(test)]
+    pub(crate) fn nets(&self) -> &ActorCriticNets<Actor> {
+        &self.nets
     }
 
     /// Replaces the online networks (and resets the targets to them): for tests and for
     /// importing weights.
-    pub fn set_networks(&mut self, actor: crate::actor::Actor, critic: crate::critic::Critic) {
+    pub fn set_networks(&mut self, actor: Actor, critic: Critic) {
         self.nets.set_networks(actor, critic);
     }
 }
 
 impl Agent for Td3 {
-    fn obs_dim(&self) -> usize {
-        self.obs_dim
-    }
-
-    fn act_dim(&self) -> usize {
-        self.act_dim
-    }
+    agent_from_core!();
 
     fn act(&mut self, obs: &[f32], deterministic: bool, actions: &mut [f32]) -> Result<()> {
-        let rows = rows_of("act: observations", obs.len(), self.obs_dim)?;
-        crate::error::check_len("act: actions", rows * self.act_dim, actions.len())?;
-        self.nets
-            .act(obs, rows, self.obs_dim, self.config.obs_clip, actions);
+        let rows = self.core.act_rows(obs, actions)?;
+        let mut x = matrix(obs, rows, self.core.obs_dim, &self.nets.inner);
+        if let Some(c) = self.core.obs_clip {
+            x = x.clamp(-c as f32, c as f32);
+        }
+        write_into(self.nets.actor.valid().forward(x), actions);
         if !deterministic {
-            explore(
-                &mut self.rng,
-                actions,
-                self.act_dim,
-                self.config.action_noise,
-                self.config.random_action_prob,
-            );
+            self.core.explore(actions);
         }
         Ok(())
-    }
-
-    fn act_random(&mut self, actions: &mut [f32]) {
-        fill_uniform(&mut self.rng, actions);
-        explore(
-            &mut self.rng,
-            actions,
-            self.act_dim,
-            self.config.action_noise,
-            0.0,
-        );
     }
 }
 
 impl OffPolicyAlgorithm for Td3 {
-    fn name(&self) -> &'static str {
-        "TD3"
-    }
-
-    fn schedule(&self) -> Schedule {
-        Schedule {
-            buffer_size: self.config.buffer_size,
-            learning_starts: self.config.learning_starts,
-            batch_size: self.config.batch_size,
-            train_freq: self.config.train_freq,
-            gradient_steps: self.config.gradient_steps,
-        }
-    }
+    algorithm_from_core!();
 
     fn update(&mut self, batch: &Batch) -> Result<Losses> {
-        check_batch(batch, self.obs_dim, self.act_dim)?;
-        let step = self.n_updates + 1;
-        let c = &self.config;
-        let lr = self.learning_rate();
-        let nets = &mut self.nets;
+        check_batch(batch, self.core.obs_dim, self.core.act_dim)?;
+        let (c, core, nets) = (&self.config, &mut self.core, &mut self.nets);
+        let (step, name, lr) = (core.next_step(), core.name, core.lr.rate());
         let b = BatchTensors::new(batch, c.obs_clip, &nets.inner);
         let mut clock = Lap::start();
 
-        // Eq. 4.25, target policy smoothing: ã = clip(μ'(s') + clip(ε, −c, c), −1, 1), ε ~ N(0, σ̃).
-        let noise = normal_matrix(
-            &mut self.rng,
-            batch.len,
-            self.act_dim,
-            c.target_policy_noise,
-            &nets.inner,
-        )
-        .clamp(-c.target_noise_clip as f32, c.target_noise_clip as f32);
         // (μ'(s') on the batch's two halves side by side: halves.rs.)
-        let actor_target = &nets.actor_target;
+        let actor_target = nets.target_actor();
         let next_mu = halves::map_rows(b.next_obs.clone(), |s| actor_target.forward(s));
-        let next_actions = (next_mu + noise).clamp(-1.0, 1.0);
+        // Eq. 4.25, target policy smoothing: ã = clip(μ'(s') + clip(ε, −c, c), −1, 1), ε ~ N(0, σ̃).
+        // DDPG (Eq. 4.24) has σ̃ = 0: ã = μ'(s'), no noise drawn.
+        let next_actions = if c.target_policy_noise > 0.0 {
+            let noise = normal_matrix(
+                &mut core.rng,
+                batch.len,
+                core.act_dim,
+                c.target_policy_noise,
+                &nets.inner,
+            )
+            .clamp(-c.target_noise_clip as f32, c.target_noise_clip as f32);
+            (next_mu + noise).clamp(-1.0, 1.0)
+        } else {
+            next_mu
+        };
         // Eq. 4.26, clipped double Q: y = r + γ (1 − d) min_i Q'_i(s', ã).
         let next_q = nets.critic_target.min_q(b.next_obs, next_actions);
         let y = (b.rewards + b.not_terminated * next_q.mul_scalar(c.gamma)).autodiff();
-        self.times.targets_s += clock.lap();
+        core.times.targets_s += clock.lap();
 
         // Critic loss Σ_i mean (Q_i(s, a) − y)², one Adam step on every critic.
         // (The heads step in parallel, each on its own term: Critic::fit.)
@@ -313,24 +284,24 @@ impl OffPolicyAlgorithm for Td3 {
             y,
             1.0,
             lr,
-            |loss| finite_loss(loss, "TD3", "critic", step),
+            |loss| finite_loss(loss, name, "critic", step),
         )?;
-        self.times.critic_s += clock.lap();
+        core.times.critic_s += clock.lap();
 
-        // Delayed policy update: actor loss −mean Q_1(s, μ(s)) (+ λ·mean μ(s)²), then targets.
+        // Delayed policy update (DDPG: every step): actor loss −mean Q_1(s, μ(s)) (+ λ·mean μ(s)²).
         let mut actor_value = None;
         if step.is_multiple_of(c.policy_delay) {
-            // (As two half-batch terms side by side: DeterministicNets::actor_loss_gradient.)
+            // (As two half-batch terms side by side: ActorCriticNets::actor_loss_gradient.)
             let (value, grads) = nets.actor_loss_gradient(obs, c.action_l2);
-            actor_value = Some(finite_value(value, "TD3", "actor", step)?);
+            actor_value = Some(finite_value(value, name, "actor", step)?);
             step_in_place(&mut nets.actor_optim, lr, &mut nets.actor, grads);
-            self.times.actor_s += clock.lap();
+            core.times.actor_s += clock.lap();
             // Soft target updates θ' ← τθ + (1 − τ)θ'.
             nets.soft_update_targets(c.tau);
-            self.times.polyak_s += clock.lap();
+            core.times.polyak_s += clock.lap();
         }
 
-        self.n_updates = step;
+        core.n_updates = step;
         Ok(Losses {
             critic: critic_value,
             actor: actor_value,
@@ -338,29 +309,14 @@ impl OffPolicyAlgorithm for Td3 {
         })
     }
 
-    fn set_progress_remaining(&mut self, progress_remaining: f64) {
-        self.lr.set_progress_remaining(progress_remaining);
-    }
-
-    fn learning_rate(&self) -> f64 {
-        self.lr.rate()
-    }
-
-    fn n_updates(&self) -> u64 {
-        self.n_updates
-    }
-
     fn save(&self, dir: &Path) -> Result<()> {
         self.nets.save(dir)?;
-        AgentState::of(self.n_updates, &self.rng).save(dir)
+        self.core.save(dir)
     }
 
     fn load(&mut self, dir: &Path) -> Result<()> {
         self.nets.load(dir)?;
-        let state = AgentState::load(dir)?;
-        self.n_updates = state.n_updates;
-        self.rng = state.rng.restore();
-        Ok(())
+        self.core.load(dir)
     }
 
     fn save_policy(&self, dir: &Path) -> Result<()> {
@@ -368,25 +324,22 @@ impl OffPolicyAlgorithm for Td3 {
     }
 
     fn load_policy(&mut self, dir: &Path, actor: ActorWeights) -> Result<()> {
-        self.nets.load_policy(dir, actor)
+        self.nets.load_policy(dir, actor, self.core.name)
     }
 
     fn has_target_actor(&self) -> bool {
         true
-    }
-
-    fn update_times(&self) -> UpdateTimes {
-        self.times
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::actor::Actor;
-    use crate::critic::Critic;
     use crate::error::RlError;
-    use crate::mlp::{linear_from_values, Activation, Mlp};
+    use crate::nets::actor::Actor;
+    use crate::nets::critic::Critic;
+    use crate::nets::mlp::{linear_from_values, Activation, Mlp};
+    use crate::rng::rng_from_seed;
 
     /// Actor μ ≡ 0; critics `Q_1 = |a| + 0.5` and `Q_2 = 3|a| − 0.6` (observation ignored),
     /// built from ReLU units `relu(a)` and `relu(−a)`.
@@ -522,10 +475,10 @@ mod tests {
         let batch = {
             let mut b = Batch::new(16, 3, 2);
             let mut rng = rng_from_seed(1);
-            crate::noise::fill_uniform(&mut rng, &mut b.obs);
-            crate::noise::fill_uniform(&mut rng, &mut b.next_obs);
-            crate::noise::fill_uniform(&mut rng, &mut b.actions);
-            crate::noise::fill_uniform(&mut rng, &mut b.rewards);
+            crate::algorithms::noise::fill_uniform(&mut rng, &mut b.obs);
+            crate::algorithms::noise::fill_uniform(&mut rng, &mut b.next_obs);
+            crate::algorithms::noise::fill_uniform(&mut rng, &mut b.actions);
+            crate::algorithms::noise::fill_uniform(&mut rng, &mut b.rewards);
             b
         };
         let mut agent = Td3::new(config.clone(), 3, 2, 42, &device).expect("valid");
@@ -578,7 +531,7 @@ mod tests {
         let autodiff = device.clone().autodiff();
         agent.set_networks(case.actor(&autodiff), case.critic(&autodiff));
         check_updates(&mut agent, &case);
-        check_final(&agent.nets, &case);
+        check_final(&agent, &case);
     }
 
     #[test]

@@ -17,16 +17,12 @@ pub fn column(data: &[f32], device: &Device) -> Tensor<2> {
 }
 
 /// The values of a tensor, row-major, on the host.
+#[cfg(test)]
 pub fn to_vec<const D: usize>(tensor: Tensor<D>) -> Vec<f32> {
     tensor
         .into_data()
         .try_into_vec_as::<f32>()
         .expect("an f32 tensor converts to f32 values")
-}
-
-/// The value of a one-element tensor.
-pub fn scalar<const D: usize>(tensor: Tensor<D>) -> f32 {
-    tensor.into_scalar::<f32>()
 }
 
 /// Copies a tensor's values into `out` (which must have exactly as many).

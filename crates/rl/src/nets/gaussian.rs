@@ -9,7 +9,7 @@ use burn::nn::Linear;
 use burn::tensor::activation;
 use burn::tensor::{Device, Tensor};
 
-use crate::mlp::{init_linear, Mlp, NetArch};
+use crate::nets::mlp::{init_linear, Mlp, NetArch};
 use crate::rng::AgentRng;
 
 /// Lower clamp of `log σ` (SB3 `LOG_STD_MIN`).
@@ -97,8 +97,8 @@ pub fn squashed_gaussian_log_prob(u: Tensor<2>, mean: Tensor<2>, log_std: Tensor
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mlp::{linear_from_values, Activation};
-    use crate::tensors::{matrix, to_vec};
+    use crate::nets::mlp::{linear_from_values, Activation};
+    use crate::nets::tensors::{matrix, to_vec};
 
     fn device() -> Device {
         Device::flex()

@@ -125,9 +125,9 @@ impl Optimizer for FusedAdam {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mlp::{Mlp, NetArch};
+    use crate::nets::mlp::{Mlp, NetArch};
+    use crate::nets::tensors::{matrix, to_vec};
     use crate::rng::rng_from_seed;
-    use crate::tensors::{matrix, to_vec};
     use burn::module::Module;
     use burn::optim::{AdamConfig, GradientsParams};
 

@@ -9,7 +9,7 @@
 //! Stored per transition: the observation parts (`observation`, `achieved_goal`,
 //! `desired_goal`) before and after, the action, the reward, `terminated` and `truncated`
 //! apart, and the episode it belongs to (start position and length, per environment), so that
-//! [`crate::her`] can relabel goals with others from the same episode. An episode's length is
+//! [`crate::buffers::her`] can relabel goals with others from the same episode. An episode's length is
 //! known once it ends; until then its transitions are not used for hindsight relabelling.
 //!
 //! Targets bootstrap through truncation: [`Batch::terminated`] is the only "done" the agents
@@ -18,9 +18,9 @@
 use rand::Rng;
 
 use crate::error::{check_len, Result, RlError};
-use crate::vec_env::{flat_dim, flatten_row, EnvSpec, GoalObs, StepBuffers};
+use crate::goal_env::{flat_dim, flatten_row, GoalEnvSpec, GoalObs, StepBuffers};
 
-/// A sampled minibatch: flat observations (layout of [`crate::vec_env::flatten_row`]) and the
+/// A sampled minibatch: flat observations (layout of [`crate::goal_env::flatten_row`]) and the
 /// rest, row-major, preallocated by [`Batch::new`] and refilled by each sample.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Batch {
@@ -80,7 +80,7 @@ const REPLAY_MAGIC: &[u8; 8] = b"ARMGYMR2";
 /// Preallocated replay storage for N interleaved environments.
 #[derive(Clone, Debug)]
 pub struct ReplayBuffer {
-    spec: EnvSpec,
+    spec: GoalEnvSpec,
     positions: usize,
     pos: usize,
     full: bool,
@@ -107,7 +107,7 @@ pub struct ReplayBuffer {
 impl ReplayBuffer {
     /// A buffer for environments of `spec` holding `capacity` transitions in all
     /// (`capacity / N` per environment, at least 1). SB3 default capacity: 10⁶.
-    pub fn new(spec: EnvSpec, capacity: usize) -> Result<Self> {
+    pub fn new(spec: GoalEnvSpec, capacity: usize) -> Result<Self> {
         if spec.num_envs == 0 {
             return Err(RlError::Config(
                 "replay buffer: num_envs must be at least 1".into(),
@@ -139,7 +139,7 @@ impl ReplayBuffer {
     }
 
     /// The environment sizes.
-    pub fn spec(&self) -> EnvSpec {
+    pub fn spec(&self) -> GoalEnvSpec {
         self.spec
     }
 
@@ -186,7 +186,7 @@ impl ReplayBuffer {
     /// observation where the episode ended), with its reward, `terminated` and `truncated`.
     /// Episodes that end here get their lengths recorded for hindsight relabelling.
     pub fn add(&mut self, obs: &GoalObs, actions: &[f32], step: &StepBuffers) -> Result<()> {
-        let EnvSpec {
+        let GoalEnvSpec {
             num_envs: n,
             obs_dim: o,
             goal_dim: g,
@@ -295,7 +295,7 @@ impl ReplayBuffer {
 
     /// Copies buffer row `row` into batch slot `b`, as stored.
     pub(crate) fn write_row(&self, row: usize, b: usize, out: &mut Batch) {
-        let EnvSpec {
+        let GoalEnvSpec {
             obs_dim: o,
             goal_dim: g,
             act_dim: a,
@@ -387,7 +387,7 @@ impl ReplayBuffer {
             v as usize
         };
         let h: Vec<usize> = (0..7).map(|_| next_u64(&bytes)).collect();
-        let spec = EnvSpec {
+        let spec = GoalEnvSpec {
             num_envs: h[0],
             obs_dim: h[1],
             goal_dim: h[2],
@@ -575,8 +575,8 @@ mod tests {
     /// Two environments, 1-D everything: observation = 10·t + env, achieved = observation,
     /// desired = −1, next observation = observation + 1, final observation (where done) =
     /// 1000 + observation.
-    fn spec() -> EnvSpec {
-        EnvSpec {
+    fn spec() -> GoalEnvSpec {
+        GoalEnvSpec {
             num_envs: 2,
             obs_dim: 1,
             goal_dim: 1,

@@ -11,9 +11,9 @@
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
+use crate::buffers::replay::{Batch, ReplayBuffer};
 use crate::error::{Result, RlError};
-use crate::replay::{Batch, ReplayBuffer};
-use crate::vec_env::{desired_goal_range, flat_dim};
+use crate::goal_env::{desired_goal_range, flat_dim};
 
 /// Which step of the episode provides the new goal.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -87,7 +87,7 @@ impl HerSampler {
     /// Fills `out` with `batch_size` transitions of finished episodes, the first
     /// `batch_size − ⌊batch_size·k/(k+1)⌋` as stored and the rest relabelled;
     /// `compute_reward(achieved, desired, rewards)` is the environment's batch reward
-    /// ([`crate::vec_env::VecEnv::compute_reward`]).
+    /// ([`crate::goal_env::GoalVecEnv::compute_reward`]).
     pub fn sample<R, F>(
         &mut self,
         buffer: &ReplayBuffer,
@@ -174,15 +174,15 @@ impl HerSampler {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::goal_env::{GoalEnvSpec, GoalObs, StepBuffers};
     use crate::rng::rng_from_seed;
-    use crate::vec_env::{EnvSpec, GoalObs, StepBuffers};
 
     const LENGTHS: [usize; 3] = [2, 3, 5];
 
     /// Three environments whose episodes last 2, 3 and 5 steps; the achieved goal of step t of
     /// episode k of environment e is `[e, k, t]`, so every goal says where it came from.
     fn filled_buffer(capacity: usize, steps: usize) -> ReplayBuffer {
-        let spec = EnvSpec {
+        let spec = GoalEnvSpec {
             num_envs: 3,
             obs_dim: 1,
             goal_dim: 3,

@@ -6,7 +6,7 @@
 //! gradients. [`loss_gradient`] builds each term's autodiff graph on its own copy of the
 //! module's parameters (fresh leaves, the same `ParamId`s and data: `Module::fork`), so that
 //! the two graphs never merge and their backward passes run side by side on rayon's pool
-//! ([`crate::warm_pool::join`]; one after the other when the pool has one thread). The halves are fixed — rows `[0, ⌈B/2⌉)` and
+//! ([`crate::parallel::warm_pool::join`]; one after the other when the pool has one thread). The halves are fixed — rows `[0, ⌈B/2⌉)` and
 //! `[⌈B/2⌉, B)` — and the gradients are summed first half + second half, so the numbers never
 //! depend on the thread count; they differ from a one-graph computation only in the order of
 //! the batch sums (a few ulps).
@@ -36,13 +36,13 @@ where
         return f(x);
     }
     let [first, second] = split_rows(x);
-    let (a, b) = crate::warm_pool::join(
+    let (a, b) = crate::parallel::warm_pool::join(
         || {
-            crate::denormals::flush_denormals();
+            crate::parallel::denormals::flush_denormals();
             f(first)
         },
         || {
-            crate::denormals::flush_denormals();
+            crate::parallel::denormals::flush_denormals();
             f(second)
         },
     );
@@ -57,7 +57,7 @@ where
 /// divided by `batch`, the whole batch's size — so that the two terms add up to the loss. The
 /// returned value is the sum of the two terms' values; the gradient is the sum of theirs. A
 /// batch of fewer than two rows is one term. `term` runs on rayon's pool, on threads that flush
-/// subnormals ([`crate::denormals`]).
+/// subnormals ([`crate::parallel::denormals`]).
 pub(crate) fn loss_gradient<M, F>(
     module: &M,
     x: Tensor<2>,
@@ -70,7 +70,7 @@ where
 {
     let batch = x.dims()[0];
     let run = |rows: Tensor<2>| {
-        crate::denormals::flush_denormals();
+        crate::parallel::denormals::flush_denormals();
         // A copy with its own leaves: each half's graph stays apart from the other's.
         let own = module.clone().fork(device);
         let loss = term(&own, rows, batch as f32);
@@ -83,7 +83,7 @@ where
     }
     let [first, second] = split_rows(x);
     let ((value_a, mut grads_a), (value_b, grads_b)) =
-        crate::warm_pool::join(|| run(first), || run(second));
+        crate::parallel::warm_pool::join(|| run(first), || run(second));
     let mut sum = SumGradients {
         into: &mut grads_a,
         other: grads_b,
@@ -114,9 +114,9 @@ impl ModuleVisitor for SumGradients<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mlp::{Mlp, NetArch};
+    use crate::nets::mlp::{Mlp, NetArch};
+    use crate::nets::tensors::to_vec;
     use crate::rng::rng_from_seed;
-    use crate::tensors::to_vec;
     use burn::tensor::Distribution;
 
     fn close(a: &[f32], b: &[f32], tol: f32) {

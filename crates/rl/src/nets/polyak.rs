@@ -39,8 +39,8 @@ impl ModuleMapper for Blend {
             // One pass over the values, in place when `target` is the buffer's only owner
             // (the callers move it in): the arithmetic of
             // `target.mul_scalar(1 − τ) + source.mul_scalar(τ)`, without its three temporaries.
-            let mut blended = crate::adam::values(target);
-            let source = crate::adam::values(source);
+            let mut blended = crate::nets::adam::values(target);
+            let source = crate::nets::adam::values(source);
             let keep = 1.0 - tau;
             let s = source.as_slice::<f32>().expect("values() holds f32");
             let t = blended.as_mut_slice::<f32>().expect("values() holds f32");
@@ -79,9 +79,9 @@ pub fn polyak_update<M: Module>(online: &M, target: M, tau: f64) -> M {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mlp::{Mlp, NetArch};
+    use crate::nets::mlp::{Mlp, NetArch};
+    use crate::nets::tensors::to_vec;
     use crate::rng::rng_from_seed;
-    use crate::tensors::to_vec;
     use burn::tensor::Device;
 
     fn params(m: &Mlp) -> Vec<f32> {

@@ -4,7 +4,7 @@ use burn::module::Module;
 use burn::tensor::activation;
 use burn::tensor::{Device, Tensor};
 
-use crate::mlp::{Mlp, NetArch};
+use crate::nets::mlp::{Mlp, NetArch};
 use crate::rng::AgentRng;
 
 /// Deterministic policy network (SB3 `td3.policies.Actor`): MLP then tanh.

@@ -9,23 +9,21 @@ use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::tensor::Device;
 use serde::{Deserialize, Serialize};
 
-use crate::actor_critic::{adam, load_critic_optimizers, save_critic_optimizers};
-use crate::algorithm::{
-    check_batch, finite_loss, normal_matrix, require, rows_of, ActorWeights, Agent, AgentState,
-    BatchTensors, Lap, Losses, OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes,
+use crate::algorithms::config::{common_settings, require, AgentConfig, CommonSettings};
+use crate::algorithms::core::{
+    agent_from_core, algorithm_from_core, check_batch, finite_loss, normal_matrix, AgentCore,
+    BatchTensors, Lap,
 };
-use crate::critic::Critic;
-use crate::error::{Result, RlError};
-use crate::gaussian::GaussianActor;
-use crate::lr_schedule::{LrSchedule, ScheduledRate};
-use crate::mlp::NetArch;
-use crate::noise::{explore, fill_uniform};
-use crate::polyak::polyak_update;
+use crate::algorithms::lr_schedule::LrSchedule;
+use crate::algorithms::{ActorWeights, Agent, Losses, OffPolicyAlgorithm, TrainFreq};
+use crate::buffers::replay::Batch;
+use crate::error::Result;
+use crate::nets::actor_critic::{adam, ActorCriticNets};
+use crate::nets::gaussian::GaussianActor;
+use crate::nets::mlp::NetArch;
+use crate::nets::temperature::{auto_target_entropy, EntCoef, Temperature};
+use crate::nets::tensors::{matrix, write_into};
 use crate::record::{load_module, load_optimizer, save_module, save_optimizer};
-use crate::replay::Batch;
-use crate::rng::{rng_from_seed, AgentRng};
-use crate::temperature::{auto_target_entropy, EntCoef, Temperature};
-use crate::tensors::{matrix, write_into};
 
 /// SAC hyperparameters. [`Default`] gives SB3 2.2.1's defaults; [`SacConfig::thesis`] the
 /// published runs' settings (THESIS_CODE §2.1).
@@ -97,10 +95,10 @@ impl Default for SacConfig {
     }
 }
 
-impl SacConfig {
+impl AgentConfig for SacConfig {
     /// The published SAC runs (THESIS_CODE §2.1): learning rate 1e-3, γ = 0.95, batch 256,
     /// `[256, 256, 256]`, action noise σ = 0.1 on top of the sampled action.
-    pub fn thesis() -> Self {
+    fn thesis() -> Self {
         Self {
             learning_rate: 1e-3,
             gamma: 0.95,
@@ -111,39 +109,26 @@ impl SacConfig {
         }
     }
 
-    /// Checks every value's range.
-    pub fn validate(&self) -> Result<()> {
-        require(self.learning_rate > 0.0, || {
-            "learning_rate must be positive".into()
-        })?;
-        require(self.batch_size > 0, || {
-            "batch_size must be at least 1".into()
-        })?;
-        require((0.0..=1.0).contains(&self.tau), || {
-            "tau must be in [0, 1]".into()
-        })?;
-        require((0.0..=1.0).contains(&self.gamma), || {
-            "gamma must be in [0, 1]".into()
-        })?;
-        require(
-            self.gradient_steps >= 1 || self.gradient_steps == -1,
-            || "gradient_steps must be at least 1, or -1".into(),
-        )?;
+    fn common(&self) -> CommonSettings {
+        common_settings!(self)
+    }
+
+    fn validate_own(&self) -> Result<()> {
         require(self.target_update_interval >= 1, || {
             "target_update_interval must be at least 1".into()
-        })?;
-        require(self.n_critics >= 1, || {
-            "n_critics must be at least 1".into()
-        })?;
-        require(self.action_noise.is_none_or(|s| s >= 0.0), || {
-            "action_noise must be non-negative".into()
-        })?;
-        require((0.0..=1.0).contains(&self.random_action_prob), || {
-            "random_action_prob must be in [0, 1]".into()
-        })?;
-        require(self.obs_clip.is_none_or(|c| c > 0.0), || {
-            "obs_clip must be positive".into()
         })
+    }
+}
+
+impl SacConfig {
+    /// [`AgentConfig::thesis`].
+    pub fn thesis() -> Self {
+        <Self as AgentConfig>::thesis()
+    }
+
+    /// [`AgentConfig::validate`].
+    pub fn validate(&self) -> Result<()> {
+        <Self as AgentConfig>::validate(self)
     }
 }
 
@@ -160,21 +145,10 @@ enum Alpha {
 /// A SAC agent.
 pub struct Sac {
     config: SacConfig,
-    obs_dim: usize,
-    act_dim: usize,
-    device: Device,
-    inner: Device,
-    actor: GaussianActor,
-    critic: Critic,
-    critic_target: Critic,
-    actor_optim: ModuleOptimizer,
-    critic_optims: Vec<ModuleOptimizer>,
+    core: AgentCore,
+    /// The squashed Gaussian actor and the critics; no target actor.
+    nets: ActorCriticNets<GaussianActor>,
     alpha: Alpha,
-    rng: AgentRng,
-    n_updates: u64,
-    /// The learning rate of every optimizer, with its schedule.
-    lr: ScheduledRate,
-    times: UpdateTimes,
 }
 
 impl Sac {
@@ -188,21 +162,21 @@ impl Sac {
         device: &Device,
     ) -> Result<Self> {
         config.validate()?;
-        let mut rng = rng_from_seed(seed);
-        let inner = device.clone().without_autodiff();
-        let device = device.clone().autodiff();
-        let actor = GaussianActor::new(obs_dim, act_dim, &config.net_arch, &device, &mut rng);
-        let critic = Critic::new(
+        let common = config.common();
+        let mut core = AgentCore::new("SAC", &common, obs_dim, act_dim, seed);
+        let nets = ActorCriticNets::new(
             obs_dim,
             act_dim,
-            config.n_critics,
-            &config.net_arch,
-            &device,
-            &mut rng,
+            common.n_critics,
+            &common.net_arch,
+            common.adam_epsilon,
+            false,
+            device,
+            &mut core.rng,
         );
         let alpha = match config.ent_coef {
             EntCoef::Auto { init } => Alpha::Learned {
-                temperature: Temperature::new(init, &device),
+                temperature: Temperature::new(init, &nets.device),
                 optimizer: adam(config.adam_epsilon),
                 target_entropy: config
                     .target_entropy
@@ -211,38 +185,25 @@ impl Sac {
             EntCoef::Fixed(alpha) => Alpha::Fixed(alpha as f32),
         };
         Ok(Self {
-            obs_dim,
-            act_dim,
-            critic_target: critic.valid(),
-            actor,
-            critic,
-            actor_optim: adam(config.adam_epsilon),
-            critic_optims: (0..config.n_critics)
-                .map(|_| adam(config.adam_epsilon))
-                .collect(),
-            alpha,
-            rng,
-            n_updates: 0,
-            lr: ScheduledRate::new(config.learning_rate, config.learning_rate_schedule),
-            times: UpdateTimes::default(),
-            device,
-            inner,
             config,
+            core,
+            nets,
+            alpha,
         })
     }
 
     /// The policy's actions for a batch of flat observations: samples `tanh(μ + σ ⊙ ξ)` when
     /// `sample`, else the mean action `tanh(μ)`.
     fn policy_actions(&mut self, obs: &[f32], sample: bool, actions: &mut [f32]) -> Result<()> {
-        let rows = rows_of("act: observations", obs.len(), self.obs_dim)?;
-        crate::error::check_len("act: actions", rows * self.act_dim, actions.len())?;
-        let mut x = matrix(obs, rows, self.obs_dim, &self.inner);
-        if let Some(c) = self.config.obs_clip {
+        let rows = self.core.act_rows(obs, actions)?;
+        let inner = &self.nets.inner;
+        let mut x = matrix(obs, rows, self.core.obs_dim, inner);
+        if let Some(c) = self.core.obs_clip {
             x = x.clamp(-c as f32, c as f32);
         }
-        let actor = self.actor.valid();
+        let actor = self.nets.actor.valid();
         if sample {
-            let noise = normal_matrix(&mut self.rng, rows, self.act_dim, 1.0, &self.inner);
+            let noise = normal_matrix(&mut self.core.rng, rows, self.core.act_dim, 1.0, inner);
             write_into(actor.sample(x, noise).0, actions);
         } else {
             write_into(actor.deterministic(x), actions);
@@ -257,7 +218,7 @@ impl Sac {
 
     /// The actor.
     pub fn actor(&self) -> &GaussianActor {
-        &self.actor
+        &self.nets.actor
     }
 
     /// The current temperature α.
@@ -270,24 +231,12 @@ impl Sac {
 }
 
 impl Agent for Sac {
-    fn obs_dim(&self) -> usize {
-        self.obs_dim
-    }
-
-    fn act_dim(&self) -> usize {
-        self.act_dim
-    }
+    agent_from_core!();
 
     fn act(&mut self, obs: &[f32], deterministic: bool, actions: &mut [f32]) -> Result<()> {
         self.policy_actions(obs, !deterministic, actions)?;
         if !deterministic {
-            explore(
-                &mut self.rng,
-                actions,
-                self.act_dim,
-                self.config.action_noise,
-                self.config.random_action_prob,
-            );
+            self.core.explore(actions);
         }
         Ok(())
     }
@@ -295,50 +244,27 @@ impl Agent for Sac {
     fn act_predict(&mut self, obs: &[f32], actions: &mut [f32]) -> Result<()> {
         self.policy_actions(obs, true, actions)
     }
-
-    fn act_random(&mut self, actions: &mut [f32]) {
-        fill_uniform(&mut self.rng, actions);
-        explore(
-            &mut self.rng,
-            actions,
-            self.act_dim,
-            self.config.action_noise,
-            0.0,
-        );
-    }
 }
 
 impl OffPolicyAlgorithm for Sac {
-    fn name(&self) -> &'static str {
-        "SAC"
-    }
-
-    fn schedule(&self) -> Schedule {
-        Schedule {
-            buffer_size: self.config.buffer_size,
-            learning_starts: self.config.learning_starts,
-            batch_size: self.config.batch_size,
-            train_freq: self.config.train_freq,
-            gradient_steps: self.config.gradient_steps,
-        }
-    }
+    algorithm_from_core!();
 
     fn update(&mut self, batch: &Batch) -> Result<Losses> {
-        check_batch(batch, self.obs_dim, self.act_dim)?;
-        let step = self.n_updates + 1;
-        let c = &self.config;
-        let lr = self.learning_rate();
-        let (rows, m) = (batch.len, self.act_dim);
-        let b = BatchTensors::new(batch, c.obs_clip, &self.inner);
+        check_batch(batch, self.core.obs_dim, self.core.act_dim)?;
+        let alpha = self.alpha();
+        let (c, core, nets) = (&self.config, &mut self.core, &mut self.nets);
+        let (step, lr) = (core.next_step(), core.lr.rate());
+        let (rows, m) = (batch.len, core.act_dim);
+        let b = BatchTensors::new(batch, c.obs_clip, &nets.inner);
         let obs = b.obs.clone().autodiff();
         let mut clock = Lap::start();
 
         // Eq. 4.29, reparameterised action a = tanh(μ(s) + σ(s) ⊙ ξ), ξ ~ N(0, I), and log π(a|s).
-        let xi = normal_matrix(&mut self.rng, rows, m, 1.0, &self.device);
-        let (actions_pi, log_prob) = self.actor.sample(obs.clone(), xi);
+        let xi = normal_matrix(&mut core.rng, rows, m, 1.0, &nets.device);
+        let (actions_pi, log_prob) = nets.actor.sample(obs.clone(), xi);
 
         // Eq. 4.31, temperature: J(α) = −mean(log α · (log π(a|s) + H̄)); α is read before its step.
-        let (alpha, mut ent_coef_loss) = (self.alpha(), None);
+        let mut ent_coef_loss = None;
         if let Alpha::Learned {
             temperature,
             optimizer,
@@ -356,42 +282,41 @@ impl OffPolicyAlgorithm for Sac {
         let mut actor_s = clock.lap();
 
         // Eq. 4.28, soft target: y = r + γ (1 − d) (min_i Q'_i(s', a') − α log π(a'|s')), a' ~ π(·|s').
-        let xi_next = normal_matrix(&mut self.rng, rows, m, 1.0, &self.inner);
-        let (next_actions, next_log_prob) = self.actor.valid().sample(b.next_obs.clone(), xi_next);
+        let xi_next = normal_matrix(&mut core.rng, rows, m, 1.0, &nets.inner);
+        let (next_actions, next_log_prob) = nets.actor.valid().sample(b.next_obs.clone(), xi_next);
         let next_q =
-            self.critic_target.min_q(b.next_obs, next_actions) - next_log_prob.mul_scalar(alpha);
+            nets.critic_target.min_q(b.next_obs, next_actions) - next_log_prob.mul_scalar(alpha);
         let y = (b.rewards + b.not_terminated * next_q.mul_scalar(c.gamma)).autodiff();
-        self.times.targets_s += clock.lap();
+        core.times.targets_s += clock.lap();
 
         // Eq. 4.27, critic loss J_Q = ½ Σ_i mean (Q_i(s, a) − y)².
         // (The heads step in parallel, each on its own term: Critic::fit.)
-        let critic_value = self.critic.fit(
-            &mut self.critic_optims,
+        let critic_value = nets.critic.fit(
+            &mut nets.critic_optims,
             (obs.clone(), b.actions.autodiff()),
             y,
             0.5,
             lr,
             |loss| finite_loss(loss, "SAC", "critic", step),
         )?;
-        self.times.critic_s += clock.lap();
+        core.times.critic_s += clock.lap();
 
         // Eq. 4.30, actor loss J_π = mean(α log π(a|s) − min_i Q_i(s, a)) with the updated critics.
-        let min_q_pi = self.critic.clone().no_grad().min_q_in_turn(obs, actions_pi);
+        let min_q_pi = nets.critic.clone().no_grad().min_q_in_turn(obs, actions_pi);
         let actor_loss = (log_prob.mul_scalar(alpha) - min_q_pi).mean();
         let actor_value = finite_loss(&actor_loss, "SAC", "actor", step)?;
-        let grads = GradientsParams::from_grads(actor_loss.backward(), &self.actor);
-        self.actor = self.actor_optim.step(lr, self.actor.clone(), grads);
+        let grads = GradientsParams::from_grads(actor_loss.backward(), &nets.actor);
+        nets.actor = nets.actor_optim.step(lr, nets.actor.clone(), grads);
         actor_s += clock.lap();
-        self.times.actor_s += actor_s;
+        core.times.actor_s += actor_s;
 
-        // Soft target update of the critics θ' ← τθ + (1 − τ)θ'.
+        // Soft target update of the critics θ' ← τθ + (1 − τ)θ' (no target actor).
         if step.is_multiple_of(c.target_update_interval) {
-            self.critic_target =
-                polyak_update(&self.critic, std::mem::take(&mut self.critic_target), c.tau);
+            nets.soft_update_targets(c.tau);
         }
-        self.times.polyak_s += clock.lap();
+        core.times.polyak_s += clock.lap();
 
-        self.n_updates = step;
+        core.n_updates = step;
         Ok(Losses {
             critic: critic_value,
             actor: Some(actor_value),
@@ -400,24 +325,8 @@ impl OffPolicyAlgorithm for Sac {
         })
     }
 
-    fn set_progress_remaining(&mut self, progress_remaining: f64) {
-        self.lr.set_progress_remaining(progress_remaining);
-    }
-
-    fn learning_rate(&self) -> f64 {
-        self.lr.rate()
-    }
-
-    fn n_updates(&self) -> u64 {
-        self.n_updates
-    }
-
     fn save(&self, dir: &Path) -> Result<()> {
-        save_module(&self.actor, &dir.join("actor.bpk"))?;
-        save_module(&self.critic, &dir.join("critic.bpk"))?;
-        save_module(&self.critic_target, &dir.join("critic_target.bpk"))?;
-        save_optimizer(&self.actor_optim, &dir.join("actor_optimizer.bpk"))?;
-        save_critic_optimizers(&self.critic_optims, dir)?;
+        self.nets.save(dir)?;
         if let Alpha::Learned {
             temperature,
             optimizer,
@@ -427,17 +336,11 @@ impl OffPolicyAlgorithm for Sac {
             save_module(temperature, &dir.join("temperature.bpk"))?;
             save_optimizer(optimizer, &dir.join("temperature_optimizer.bpk"))?;
         }
-        AgentState::of(self.n_updates, &self.rng).save(dir)
+        self.core.save(dir)
     }
 
     fn load(&mut self, dir: &Path) -> Result<()> {
-        self.actor = load_module(self.actor.clone(), &dir.join("actor.bpk"))?;
-        self.critic = load_module(self.critic.clone(), &dir.join("critic.bpk"))?;
-        self.critic_target =
-            load_module(self.critic_target.clone(), &dir.join("critic_target.bpk"))?;
-        self.actor_optim =
-            load_optimizer(self.actor_optim.clone(), &dir.join("actor_optimizer.bpk"))?;
-        load_critic_optimizers(&mut self.critic_optims, dir)?;
+        self.nets.load(dir)?;
         if let Alpha::Learned {
             temperature,
             optimizer,
@@ -447,39 +350,28 @@ impl OffPolicyAlgorithm for Sac {
             *temperature = load_module(temperature.clone(), &dir.join("temperature.bpk"))?;
             *optimizer = load_optimizer(optimizer.clone(), &dir.join("temperature_optimizer.bpk"))?;
         }
-        let state = AgentState::load(dir)?;
-        self.n_updates = state.n_updates;
-        self.rng = state.rng.restore();
-        Ok(())
+        self.core.load(dir)
     }
 
     fn save_policy(&self, dir: &Path) -> Result<()> {
-        save_module(&self.actor, &dir.join("actor.bpk"))
+        self.nets.save_policy(dir)
     }
 
     fn load_policy(&mut self, dir: &Path, actor: ActorWeights) -> Result<()> {
-        if actor == ActorWeights::Target {
-            return Err(RlError::Config(
-                "SAC has no target actor (only target critics): use the online actor".into(),
-            ));
-        }
-        self.actor = load_module(self.actor.clone(), &dir.join(actor.file()))?;
-        Ok(())
+        self.nets.load_policy(dir, actor, self.core.name)
     }
 
     fn has_target_actor(&self) -> bool {
         false
-    }
-
-    fn update_times(&self) -> UpdateTimes {
-        self.times
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::noise::fill_uniform;
+    use crate::algorithms::noise::fill_uniform;
+    use crate::error::RlError;
+    use crate::rng::rng_from_seed;
 
     fn small(ent_coef: EntCoef, target_entropy: Option<f64>) -> Sac {
         let config = SacConfig {
@@ -579,11 +471,11 @@ mod tests {
         }
         // Exactly one policy sample from the agent's stream, nothing after it (with
         // `random_action_prob = 1`, collection would replace every action by a uniform one).
-        let mut rng = agent.rng.clone();
-        let x = matrix(&obs, n, 3, &agent.inner);
-        let xi = normal_matrix(&mut rng, n, 2, 1.0, &agent.inner);
+        let mut rng = agent.core.rng.clone();
+        let x = matrix(&obs, n, 3, &agent.nets.inner);
+        let xi = normal_matrix(&mut rng, n, 2, 1.0, &agent.nets.inner);
         let mut expected = vec![0.0; 2 * n];
-        write_into(agent.actor.valid().sample(x, xi).0, &mut expected);
+        write_into(agent.nets.actor.valid().sample(x, xi).0, &mut expected);
         let mut b = vec![0.0; 2 * n];
         agent.act_predict(&obs, &mut b).unwrap();
         assert_eq!(b, expected);
@@ -613,7 +505,7 @@ mod tests {
         let continued: Vec<Losses> = (0..3).map(|_| agent.update(&b).expect("finite")).collect();
         let mut restored = small(EntCoef::default(), None);
         // A different seed: everything must come from the files.
-        restored.rng = rng_from_seed(77);
+        restored.core.rng = rng_from_seed(77);
         restored.load(&dir).expect("loaded");
         let resumed: Vec<Losses> = (0..3)
             .map(|_| restored.update(&b).expect("finite"))

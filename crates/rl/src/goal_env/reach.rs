@@ -1,4 +1,4 @@
-//! [`VecEnv`] for armgym-env's vectorised reach environments E1/E2 ([`armgym_env::VecEnv`]).
+//! [`GoalVecEnv`] for armgym-env's vectorised reach environments E1/E2 ([`armgym_env::VecEnv`]).
 //!
 //! The environment computes in f64 and writes f32 observation rows `[p, v, p, goal]`
 //! ([`armgym_env::OBS_LEN`]); this adapter splits them into the three goal-conditioned parts
@@ -15,12 +15,12 @@ use armgym_env::{
 };
 
 use crate::error::{Result, RlError};
-use crate::vec_env::{EnvSpec, GoalObs, StepBuffers, VecEnv};
+use crate::goal_env::{GoalEnvSpec, GoalObs, GoalVecEnv, StepBuffers};
 
 /// Length of the `observation` part (position and velocity).
 const OBSERVATION_LEN: usize = 6;
 
-/// N copies of a reach environment behind the agents' [`VecEnv`] interface.
+/// N copies of a reach environment behind the agents' [`GoalVecEnv`] interface.
 #[derive(Clone, Debug)]
 pub struct ReachVecEnv {
     spec: Arc<armgym_env::EnvSpec>,
@@ -72,9 +72,9 @@ fn split_rows(rows: &[f32], out: &mut GoalObs) {
     }
 }
 
-impl VecEnv for ReachVecEnv {
-    fn spec(&self) -> EnvSpec {
-        EnvSpec {
+impl GoalVecEnv for ReachVecEnv {
+    fn spec(&self) -> GoalEnvSpec {
+        GoalEnvSpec {
             num_envs: self.inner.len(),
             obs_dim: OBSERVATION_LEN,
             goal_dim: GOAL_LEN,
@@ -184,7 +184,7 @@ mod tests {
                 assert_eq!(out.truncated[i], batch.truncated[i]);
                 if out.done(i) {
                     let mut row = vec![0.0; OBS_LEN];
-                    crate::vec_env::flatten_row(
+                    crate::goal_env::flatten_row(
                         out.final_obs.observation_row(i),
                         out.final_obs.achieved_row(i),
                         out.final_obs.desired_row(i),

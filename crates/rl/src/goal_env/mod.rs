@@ -1,6 +1,6 @@
 //! The interface the agents and the trainer need from an environment: a vectorised,
 //! goal-conditioned environment in the shape of Gymnasium's `GoalEnv` run under a
-//! Stable-Baselines3 `VecEnv`.
+//! Stable-Baselines3 `GoalVecEnv`.
 //!
 //! - N copies step together; every buffer is caller-owned and preallocated ([`GoalObs`],
 //!   [`StepBuffers`]), so a step allocates nothing.
@@ -11,14 +11,16 @@
 //!   once and returns the first observation of its next episode in [`StepBuffers::obs`]; the
 //!   last observation of the finished episode goes to [`StepBuffers::final_obs`] (SB3's
 //!   `infos[i]["terminal_observation"]`).
-//! - [`VecEnv::compute_reward`] is the vectorised `GoalEnv.compute_reward(achieved, desired)`
+//! - [`GoalVecEnv::compute_reward`] is the vectorised `GoalEnv.compute_reward(achieved, desired)`
 //!   that hindsight relabelling calls on whole batches.
+
+pub(crate) mod reach;
 
 use crate::error::{Result, RlError};
 
 /// The sizes of a vectorised goal-conditioned environment.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct EnvSpec {
+pub struct GoalEnvSpec {
     /// Number of copies N that step together.
     pub num_envs: usize,
     /// Length of the `observation` part of one copy's observation.
@@ -29,7 +31,7 @@ pub struct EnvSpec {
     pub act_dim: usize,
 }
 
-impl EnvSpec {
+impl GoalEnvSpec {
     /// Length of the flat observation: `2 · goal_dim + obs_dim`.
     pub fn flat_obs_dim(&self) -> usize {
         flat_dim(self.obs_dim, self.goal_dim)
@@ -85,7 +87,7 @@ impl GoalObs {
     }
 
     /// Zeroed observations sized for `spec`.
-    pub fn for_spec(spec: &EnvSpec) -> Self {
+    pub fn for_spec(spec: &GoalEnvSpec) -> Self {
         Self::new(spec.num_envs, spec.obs_dim, spec.goal_dim)
     }
 
@@ -182,7 +184,7 @@ pub struct StepBuffers {
 
 impl StepBuffers {
     /// Zeroed buffers sized for `spec`.
-    pub fn new(spec: &EnvSpec) -> Self {
+    pub fn new(spec: &GoalEnvSpec) -> Self {
         let n = spec.num_envs;
         Self {
             obs: GoalObs::for_spec(spec),
@@ -210,13 +212,13 @@ impl StepBuffers {
     }
 }
 
-/// A vectorised goal-conditioned environment (Gymnasium `GoalEnv` × SB3 `VecEnv`).
-pub trait VecEnv {
+/// A vectorised goal-conditioned environment (Gymnasium `GoalEnv` × SB3 `GoalVecEnv`).
+pub trait GoalVecEnv {
     /// The sizes (fixed for the life of the environment).
-    fn spec(&self) -> EnvSpec;
+    fn spec(&self) -> GoalEnvSpec;
 
     /// Resets every copy and writes the first observations into `obs`. With `Some(seed)`,
-    /// copy *i* is seeded with `seed + i` (SB3's `VecEnv.seed` convention), so a run is
+    /// copy *i* is seeded with `seed + i` (SB3's `GoalVecEnv.seed` convention), so a run is
     /// reproducible from one number.
     fn reset(&mut self, seed: Option<u64>, obs: &mut GoalObs);
 
@@ -237,7 +239,7 @@ pub trait VecEnv {
         None
     }
 
-    /// Puts the copies back into a state [`VecEnv::save_state`] returned and writes their
+    /// Puts the copies back into a state [`GoalVecEnv::save_state`] returned and writes their
     /// current observations into `obs`. On error nothing changes.
     ///
     /// # Errors

@@ -1,0 +1,228 @@
+//! The networks every agent keeps: an actor, `n` critics, the critics' target copy, a target
+//! actor for DDPG and TD3 (SAC has none), and one Adam optimizer per trained module; saved,
+//! loaded and Polyak-averaged here for all three algorithms.
+
+use std::path::Path;
+
+use burn::module::Module;
+use burn::optim::{GradientsParams, ModuleOptimizer};
+use burn::tensor::{Device, Tensor};
+
+use crate::algorithms::ActorWeights;
+use crate::error::{Result, RlError};
+use crate::nets::actor::Actor;
+use crate::nets::adam::FusedAdam;
+use crate::nets::critic::Critic;
+use crate::nets::mlp::NetArch;
+use crate::nets::polyak::polyak_update;
+use crate::parallel::halves;
+use crate::record::{load_module, load_optimizer, save_module, save_optimizer};
+use crate::rng::AgentRng;
+
+/// Adam as PyTorch configures it by default (β = (0.9, 0.999), ε as given; PyTorch: 1e-8), in
+/// one pass per parameter ([`FusedAdam`]; the same numbers as Burn's `AdamConfig`).
+pub(crate) fn adam(epsilon: f64) -> ModuleOptimizer {
+    FusedAdam::new(epsilon as f32).init()
+}
+
+/// The file of critic head `i`'s optimizer in a checkpoint directory.
+fn critic_optimizer_file(dir: &Path, i: usize) -> std::path::PathBuf {
+    dir.join(format!("critic_{i}_optimizer.bpk"))
+}
+
+/// An actor network type the set can hold: built like [`Actor::new`].
+pub(crate) trait ActorNet: Module + Sync {
+    /// A freshly initialised actor for flat observations of `obs_dim` and actions of `act_dim`.
+    fn build(
+        obs_dim: usize,
+        act_dim: usize,
+        arch: &NetArch,
+        device: &Device,
+        rng: &mut AgentRng,
+    ) -> Self;
+}
+
+impl ActorNet for Actor {
+    fn build(o: usize, a: usize, arch: &NetArch, device: &Device, rng: &mut AgentRng) -> Self {
+        Actor::new(o, a, arch, device, rng)
+    }
+}
+
+impl ActorNet for crate::nets::gaussian::GaussianActor {
+    fn build(o: usize, a: usize, arch: &NetArch, device: &Device, rng: &mut AgentRng) -> Self {
+        Self::new(o, a, arch, device, rng)
+    }
+}
+
+/// Actor, critics, their targets and optimizers.
+pub(crate) struct ActorCriticNets<A: ActorNet> {
+    /// Autodiff device the trained modules live on.
+    pub device: Device,
+    /// The same device without autodiff: targets and acting.
+    pub inner: Device,
+    pub actor: A,
+    /// DDPG's and TD3's target actor μ'; `None` for SAC.
+    pub actor_target: Option<A>,
+    pub critic: Critic,
+    pub critic_target: Critic,
+    pub actor_optim: ModuleOptimizer,
+    /// One optimizer per critic head ([`Critic::fit`]).
+    pub critic_optims: Vec<ModuleOptimizer>,
+}
+
+impl<A: ActorNet> ActorCriticNets<A> {
+    /// Fresh networks (targets equal to the online networks) on `device`, the actor drawn from
+    /// `rng` first, then the critics; with a target actor when `target_actor`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        obs_dim: usize,
+        act_dim: usize,
+        n_critics: usize,
+        arch: &NetArch,
+        adam_epsilon: f64,
+        target_actor: bool,
+        device: &Device,
+        rng: &mut AgentRng,
+    ) -> Self {
+        let inner = device.clone().without_autodiff();
+        let device = device.clone().autodiff();
+        let actor = A::build(obs_dim, act_dim, arch, &device, rng);
+        let critic = Critic::new(obs_dim, act_dim, n_critics, arch, &device, rng);
+        Self {
+            actor_target: target_actor.then(|| actor.valid()),
+            critic_target: critic.valid(),
+            actor,
+            critic,
+            actor_optim: adam(adam_epsilon),
+            critic_optims: (0..n_critics).map(|_| adam(adam_epsilon)).collect(),
+            device,
+            inner,
+        }
+    }
+
+    /// Replaces actor and critics (moved to the autodiff device); the targets become copies
+    /// of them. Optimizer states are kept.
+    pub fn set_networks(&mut self, actor: A, critic: Critic) {
+        self.actor = actor.fork(&self.device);
+        self.critic = critic.fork(&self.device);
+        if self.actor_target.is_some() {
+            self.actor_target = Some(self.actor.valid());
+        }
+        self.critic_target = self.critic.valid();
+    }
+
+    /// The soft target updates `θ' ← τθ + (1 − τ)θ'` (SPEC Eq. 4.26's targets): of critics and
+    /// target actor side by side on rayon's pool, or of the critics alone when there is no
+    /// target actor; each target blended where it lies ([`polyak_update`]).
+    pub fn soft_update_targets(&mut self, tau: f64) {
+        let critic_target = std::mem::take(&mut self.critic_target);
+        let Some(actor_target) = self.actor_target.take() else {
+            self.critic_target = polyak_update(&self.critic, critic_target, tau);
+            return;
+        };
+        let (critic_target, actor_target) = crate::parallel::warm_pool::join(
+            || {
+                crate::parallel::denormals::flush_denormals();
+                polyak_update(&self.critic, critic_target, tau)
+            },
+            || {
+                crate::parallel::denormals::flush_denormals();
+                polyak_update(&self.actor, actor_target, tau)
+            },
+        );
+        self.critic_target = critic_target;
+        self.actor_target = Some(actor_target);
+    }
+
+    /// Writes the networks and optimizers into `dir`: `actor.bpk`, `actor_target.bpk` (when
+    /// kept), `critic.bpk`, `critic_target.bpk`, `actor_optimizer.bpk` and one
+    /// `critic_<i>_optimizer.bpk` per head.
+    pub fn save(&self, dir: &Path) -> Result<()> {
+        save_module(&self.actor, &dir.join("actor.bpk"))?;
+        if let Some(target) = &self.actor_target {
+            save_module(target, &dir.join("actor_target.bpk"))?;
+        }
+        save_module(&self.critic, &dir.join("critic.bpk"))?;
+        save_module(&self.critic_target, &dir.join("critic_target.bpk"))?;
+        save_optimizer(&self.actor_optim, &dir.join("actor_optimizer.bpk"))?;
+        for (i, optimizer) in self.critic_optims.iter().enumerate() {
+            save_optimizer(optimizer, &critic_optimizer_file(dir, i))?;
+        }
+        Ok(())
+    }
+
+    /// Reads the files [`ActorCriticNets::save`] wrote.
+    pub fn load(&mut self, dir: &Path) -> Result<()> {
+        self.actor = load_module(self.actor.clone(), &dir.join("actor.bpk"))?;
+        if let Some(target) = self.actor_target.take() {
+            self.actor_target = Some(load_module(target, &dir.join("actor_target.bpk"))?);
+        }
+        self.critic = load_module(self.critic.clone(), &dir.join("critic.bpk"))?;
+        self.critic_target =
+            load_module(self.critic_target.clone(), &dir.join("critic_target.bpk"))?;
+        self.actor_optim =
+            load_optimizer(self.actor_optim.clone(), &dir.join("actor_optimizer.bpk"))?;
+        for (i, optimizer) in self.critic_optims.iter_mut().enumerate() {
+            *optimizer = load_optimizer(optimizer.clone(), &critic_optimizer_file(dir, i))?;
+        }
+        Ok(())
+    }
+
+    /// Writes the actors alone into `dir`: `actor.bpk` and, when kept, `actor_target.bpk`.
+    pub fn save_policy(&self, dir: &Path) -> Result<()> {
+        save_module(&self.actor, &dir.join(ActorWeights::Online.file()))?;
+        if let Some(target) = &self.actor_target {
+            save_module(target, &dir.join(ActorWeights::Target.file()))?;
+        }
+        Ok(())
+    }
+
+    /// Makes the chosen actor file of `dir` the acting actor; a target actor follows it.
+    ///
+    /// # Errors
+    /// [`ActorWeights::Target`] without a target actor (`algorithm` names the agent), or a
+    /// missing or mismatched file.
+    pub fn load_policy(&mut self, dir: &Path, actor: ActorWeights, algorithm: &str) -> Result<()> {
+        if actor == ActorWeights::Target && self.actor_target.is_none() {
+            return Err(RlError::Config(format!(
+                "{algorithm} has no target actor (only target critics): use the online actor"
+            )));
+        }
+        self.actor = load_module(self.actor.clone(), &dir.join(actor.file()))?;
+        if self.actor_target.is_some() {
+            self.actor_target = Some(self.actor.valid());
+        }
+        Ok(())
+    }
+}
+
+impl ActorCriticNets<Actor> {
+    /// The target actor μ' of DDPG and TD3 (always kept for them).
+    pub fn target_actor(&self) -> &Actor {
+        self.actor_target
+            .as_ref()
+            .expect("DDPG and TD3 are built with a target actor")
+    }
+
+    /// The deterministic policy gradient's actor loss `−mean Q_1(s, μ(s)) (+ λ·mean μ(s)²)`
+    /// (DDPG and TD3, SB3's `actor_loss`) for the batch's observations `obs` (on the autodiff
+    /// device), its value and its gradient with respect to the actor, the critic held constant.
+    /// Computed as two half-batch terms side by side, each batch mean a sum divided by the
+    /// whole batch size ([`halves::loss_gradient`]). `action_l2` is λ; 0 leaves the term out.
+    pub fn actor_loss_gradient(&self, obs: Tensor<2>, action_l2: f64) -> (f32, GradientsParams) {
+        let critic = self.critic.clone().no_grad();
+        halves::loss_gradient(&self.actor, obs, &self.device, |actor, s, batch| {
+            let pi = actor.forward(s.clone());
+            let mut loss = critic.q1(s, pi.clone()).sum().div_scalar(batch).neg();
+            if action_l2 > 0.0 {
+                let per_action = batch * pi.dims()[1] as f32;
+                loss = loss
+                    + pi.square()
+                        .sum()
+                        .div_scalar(per_action)
+                        .mul_scalar(action_l2);
+            }
+            loss
+        })
+    }
+}
