@@ -82,6 +82,7 @@ pub(crate) fn truncate_csv(path: &Path, step: u64) -> Result<()> {
 mod tests {
     use super::*;
 
+    #[test]
     fn truncation_keeps_complete_rows_up_to_the_step() {
         let path = std::env::temp_dir().join(format!("armgym-trunc-{}.csv", std::process::id()));
         // Rows after the checkpoint at 20, a wrong-width row, and a row cut by a kill whose

@@ -276,7 +276,7 @@ mod tests {
         let y = Tensor::<2>::full([4, 1], f32::NAN, &inner).autodiff();
         let err = critic
             .fit(&mut [adam(1e-8)], (obs, actions), y, 1.0, 1e-2, |loss| {
-                crate::algorithms::finite_loss(loss, "TD3", "critic", 7)
+                crate::algorithms::core::finite_loss(loss, "TD3", "critic", 7)
             })
             .unwrap_err();
         assert!(

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::algorithms::core::Lap;
-use crate::algorithms::{OffPolicyAlgorithm, TrainFreq, UpdateTimes};
+use crate::algorithms::{OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes};
 use crate::buffers::her::{HerConfig, HerSampler};
 use crate::buffers::replay::{Batch, ReplayBuffer};
 use crate::error::{RlError, TrainError};
@@ -172,11 +172,10 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
     ) -> Result<TrainSummary, TrainError> {
         // The loop's own thread runs the updates (see `denormals`).
         crate::parallel::denormals::flush_denormals();
-        let schedule = self.agent.schedule();
-        let mut rollout = Rollout::new(&self.env.spec());
-        self.start_episodes(&mut rollout)?;
-        let spec = self.env.spec();
+        let (schedule, spec) = (self.agent.schedule(), self.env.spec());
+        let mut rollout = Rollout::new(&spec);
         let mut batch = Batch::new(schedule.batch_size, spec.flat_obs_dim(), spec.act_dim);
+        self.start_episodes(&mut rollout)?;
         let clock = Clock {
             start: Instant::now(),
             before: self.state.elapsed_before_s,
@@ -186,40 +185,8 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
         let bar = progress_bar(self.config.progress, total, self.state.num_timesteps);
         let updates_before = self.agent.update_times();
         while self.state.num_timesteps < total {
-            // Collect `train_freq` steps or episodes.
-            let (mut steps, mut episodes) = (0u64, 0u64);
-            loop {
-                let random = (self.state.num_timesteps as usize) < schedule.learning_starts;
-                rollout.step(
-                    self.agent,
-                    self.env,
-                    &mut self.replay,
-                    random,
-                    &mut self.times,
-                )?;
-                self.state.num_timesteps += rollout.obs.num_envs() as u64;
-                steps += 1;
-                episodes += self.finish_episodes(&rollout, &clock, &bar)?;
-                hooks.on_step(&StepEvent {
-                    num_timesteps: self.state.num_timesteps,
-                    obs: &rollout.obs,
-                    actions: &rollout.actions,
-                    out: &rollout.out,
-                });
-                rollout.advance();
-                bar.set_position(self.state.num_timesteps);
-                if self.config.eval_every > 0 && self.state.num_timesteps >= self.state.next_eval {
-                    self.evaluate(hooks)?;
-                    self.state.next_eval += self.config.eval_every;
-                }
-                if match schedule.train_freq {
-                    TrainFreq::Steps(k) => steps >= k as u64,
-                    TrainFreq::Episodes(k) => episodes >= k as u64,
-                } {
-                    break;
-                }
-            }
-            // Then train: `gradient_steps` updates (−1: one per environment step collected).
+            // Collect `train_freq` steps or episodes,
+            let (steps, episodes) = self.collect(&mut rollout, schedule, &clock, &bar, hooks)?;
             let trains = self.state.num_timesteps as usize > schedule.learning_starts;
             hooks.on_rollout_end(&RolloutEvent {
                 num_timesteps: self.state.num_timesteps,
@@ -227,17 +194,19 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
                 episodes,
                 trains,
             });
+            // then train: `gradient_steps` updates (−1: one per environment step collected),
             if trains {
                 let gradient_steps = if schedule.gradient_steps >= 0 {
                     schedule.gradient_steps as u64
                 } else {
-                    steps * rollout.obs.num_envs() as u64
+                    steps * spec.num_envs as u64
                 };
                 self.agent.set_progress_remaining(
                     1.0 - self.state.num_timesteps as f64 / total.max(1) as f64,
                 );
                 self.train_round(gradient_steps, schedule.batch_size, &mut batch)?;
             }
+            // and write a checkpoint when one is due (the last comes after the loop).
             if self.config.checkpoint_every > 0
                 && self.state.num_timesteps >= self.state.next_checkpoint
                 && self.state.num_timesteps < total
@@ -257,6 +226,52 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
         hooks.on_checkpoint(&path, self.state.num_timesteps);
         self.checkpointer.save_policy(&*self.agent)?;
         self.finish(&clock, elapsed, updates_before)
+    }
+
+    /// One collection round: vectorised steps until `train_freq` steps or episodes are done,
+    /// each booked and shown to `hooks`, with the periodic evaluation when it falls due;
+    /// returns the steps and the episodes finished.
+    fn collect(
+        &mut self,
+        rollout: &mut Rollout,
+        schedule: Schedule,
+        clock: &Clock,
+        bar: &indicatif::ProgressBar,
+        hooks: &mut dyn TrainHooks,
+    ) -> Result<(u64, u64), TrainError> {
+        let (mut steps, mut episodes) = (0u64, 0u64);
+        loop {
+            let random = (self.state.num_timesteps as usize) < schedule.learning_starts;
+            rollout.step(
+                self.agent,
+                self.env,
+                &mut self.replay,
+                random,
+                &mut self.times,
+            )?;
+            self.state.num_timesteps += rollout.obs.num_envs() as u64;
+            steps += 1;
+            episodes += self.finish_episodes(rollout, clock, bar)?;
+            hooks.on_step(&StepEvent {
+                num_timesteps: self.state.num_timesteps,
+                obs: &rollout.obs,
+                actions: &rollout.actions,
+                out: &rollout.out,
+            });
+            rollout.advance();
+            bar.set_position(self.state.num_timesteps);
+            if self.config.eval_every > 0 && self.state.num_timesteps >= self.state.next_eval {
+                self.evaluate(hooks)?;
+                self.state.next_eval += self.config.eval_every;
+            }
+            let done = match schedule.train_freq {
+                TrainFreq::Steps(k) => steps >= k as u64,
+                TrainFreq::Episodes(k) => episodes >= k as u64,
+            };
+            if done {
+                return Ok((steps, episodes));
+            }
+        }
     }
 
     /// Resets the environments for this session (seeded by the number of sessions before it)
