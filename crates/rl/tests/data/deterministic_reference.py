@@ -1,6 +1,6 @@
 """Reference updates of TD3 and DDPG, written from the equations (SPEC.md Eq. 4.24-4.26) and
 SB3 2.2.1's documented behaviour, in float64 numpy with hand-written backpropagation: no deep
-learning library, so an independent truth for the Rust updates (crates/rl/src/td3.rs, ddpg.rs).
+learning library, so an independent truth for the Rust updates (crates/rl/src/algorithms/td3.rs, ddpg.rs).
 
     python3 crates/rl/tests/data/deterministic_reference.py > crates/rl/tests/data/deterministic_reference.json
 
