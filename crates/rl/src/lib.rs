@@ -125,7 +125,7 @@ pub use error::{Result, RlError};
 pub use goal_env::reach::ReachVecEnv;
 pub use goal_env::{GoalEnvSpec, GoalObs, GoalVecEnv, StepBuffers};
 pub use logging::tensorboard::{read_scalars as read_tensorboard_scalars, EventWriter};
-pub use logging::RunLogger;
+pub use logging::{LogRow, RunLogger};
 pub use nets::actor::Actor;
 pub use nets::adam::FusedAdam;
 pub use nets::critic::Critic;
@@ -146,7 +146,7 @@ pub use train::evaluation::{
 };
 pub use train::hooks::{EvalEvent, NoHooks, RolloutEvent, StepEvent, TrainHooks};
 pub use train::stats::EpisodeStats;
-pub use train::summary::{summarize, LogRow, TimeBreakdown, TrainSummary};
+pub use train::summary::{summarize, TimeBreakdown, TrainSummary};
 pub use train::trainer::{Trainer, TrainerConfig};
 
 /// Re-export of the Burn version this crate is built on.

@@ -4,8 +4,6 @@
 
 use std::path::Path;
 
-use burn::module::Module;
-use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Tensor};
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
@@ -283,20 +281,6 @@ impl BatchTensors {
             not_terminated: column(&not_terminated, device),
         }
     }
-}
-
-/// `*module = optimizer.step(learning_rate, module, grads)` with the module moved into the step,
-/// not cloned: each parameter's buffer then has one owner, which [`crate::nets::adam::FusedAdam`]
-/// updates where it lies instead of copying it first. `M::default()` is an empty placeholder
-/// (no parameters), left behind only if the step panics.
-pub(crate) fn step_in_place<M: Module + Default>(
-    optimizer: &mut ModuleOptimizer,
-    learning_rate: f64,
-    module: &mut M,
-    grads: GradientsParams,
-) {
-    let owned = std::mem::take(module);
-    *module = optimizer.step(learning_rate, owned, grads);
 }
 
 /// Checks that the batch has the agent's sizes and at least one transition.

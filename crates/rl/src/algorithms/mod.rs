@@ -19,6 +19,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::buffers::replay::Batch;
 use crate::error::Result;
+pub use crate::nets::actor_critic::ActorWeights;
 pub use schedule::{Schedule, TrainFreq};
 
 /// Something that maps observations to actions.
@@ -47,37 +48,6 @@ pub trait Agent {
     /// Warm-up actions, before learning starts (SB3: `action_space.sample()` then the action
     /// noise): uniform in [−1, 1], then the configured action noise, clipped.
     fn act_random(&mut self, actions: &mut [f32]);
-}
-
-/// Which weights act when a trained deterministic agent is evaluated or deployed.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub enum ActorWeights {
-    /// The actor being trained: what SB3's `predict` uses, so the thesis's prediction tests.
-    #[default]
-    Online,
-    /// The target actor that DDPG and TD3 keep for their targets: the Polyak average
-    /// `θ' ← τθ + (1 − τ)θ'` of the trained actor's recent weights (about the last
-    /// `policy_delay / τ` updates: 400 at the thesis's settings), which smooths the updates'
-    /// noise out of the weights. Not what the thesis evaluated.
-    Target,
-}
-
-impl ActorWeights {
-    /// `"online"` or `"target"`, as the CLI and JSON outputs spell it.
-    pub fn name(&self) -> &'static str {
-        match self {
-            ActorWeights::Online => "online",
-            ActorWeights::Target => "target",
-        }
-    }
-
-    /// The file of a policy folder or checkpoint that holds these weights.
-    pub fn file(&self) -> &'static str {
-        match self {
-            ActorWeights::Online => "actor.bpk",
-            ActorWeights::Target => "actor_target.bpk",
-        }
-    }
 }
 
 /// The losses of one update.

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::algorithms::config::{common_settings, require, AgentConfig, CommonSettings};
 use crate::algorithms::core::{
     agent_from_core, algorithm_from_core, check_batch, finite_loss, finite_value, normal_matrix,
-    step_in_place, AgentCore, BatchTensors, Lap,
+    AgentCore, BatchTensors, Lap,
 };
 use crate::algorithms::lr_schedule::LrSchedule;
 use crate::algorithms::{ActorWeights, Agent, Losses, OffPolicyAlgorithm, TrainFreq};
@@ -20,6 +20,7 @@ use crate::buffers::replay::Batch;
 use crate::error::Result;
 use crate::nets::actor::Actor;
 use crate::nets::actor_critic::ActorCriticNets;
+use crate::nets::adam::step_in_place;
 use crate::nets::critic::Critic;
 use crate::nets::mlp::NetArch;
 use crate::nets::tensors::{matrix, write_into};

@@ -1,4 +1,4 @@
-//! What a run writes as it goes ([`RunLogger`]): SB3's `progress.csv` rows and `eval.csv`
+//! What a run writes as it goes ([`RunLogger`]): SB3's `progress.csv` rows ([`LogRow`]) and `eval.csv`
 //! rows ([`csv`]) and the same figures as TensorBoard scalars under SB3's tags
 //! ([`tensorboard`]).
 
@@ -7,9 +7,9 @@ pub(crate) mod tensorboard;
 
 use std::path::Path;
 
+use serde::{Deserialize, Serialize};
+
 use crate::error::TrainError;
-use crate::train::evaluation::Scores;
-use crate::train::summary::LogRow;
 use csv::CsvLog;
 use tensorboard::EventWriter;
 
@@ -20,6 +20,29 @@ train/actor_loss,train/critic_loss,train/ent_coef,train/n_updates";
 /// `eval.csv`'s columns.
 pub(crate) const EVAL_HEADER: &str =
     "time/total_timesteps,eval/success_rate,eval/mean_reward,eval/mean_ep_length,eval/mean_distance";
+
+/// A logged row (SB3 `progress.csv`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LogRow {
+    /// `time/total_timesteps`.
+    pub step: u64,
+    /// `time/episodes`.
+    pub episodes: u64,
+    /// `rollout/ep_rew_mean`.
+    pub ep_rew_mean: f64,
+    /// `rollout/ep_len_mean`.
+    pub ep_len_mean: f64,
+    /// `rollout/success_rate`.
+    pub success_rate: f64,
+    /// `train/actor_loss` of the last training round.
+    pub actor_loss: Option<f64>,
+    /// `train/critic_loss`.
+    pub critic_loss: Option<f64>,
+    /// `train/ent_coef`.
+    pub ent_coef: Option<f64>,
+    /// `time/fps`.
+    pub fps: f64,
+}
 
 /// The log files of one run directory; each is optional.
 pub struct RunLogger {
@@ -121,9 +144,10 @@ impl RunLogger {
     }
 
     /// An `eval.csv` row at time step `t` and its scalars: the means over the evaluated
-    /// episodes.
-    pub fn eval(&mut self, t: u64, scores: &Scores) -> Result<(), TrainError> {
-        let (sr, rew, len, dist) = scores.means();
+    /// episodes of success, reward, length and final distance
+    /// ([`crate::Scores::means`]).
+    pub fn eval(&mut self, t: u64, means: (f64, f64, f64, f64)) -> Result<(), TrainError> {
+        let (sr, rew, len, dist) = means;
         if let Some(f) = self.eval.as_mut() {
             f.append(&format!("{t},{sr},{rew},{len},{dist}\n"))
                 .map_err(io_err(f.path()))?;

@@ -8,7 +8,6 @@ use burn::module::Module;
 use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Tensor};
 
-use crate::algorithms::ActorWeights;
 use crate::error::{Result, RlError};
 use crate::nets::actor::Actor;
 use crate::nets::adam::FusedAdam;
@@ -23,6 +22,37 @@ use crate::rng::AgentRng;
 /// one pass per parameter ([`FusedAdam`]; the same numbers as Burn's `AdamConfig`).
 pub(crate) fn adam(epsilon: f64) -> ModuleOptimizer {
     FusedAdam::new(epsilon as f32).init()
+}
+
+/// Which weights act when a trained deterministic agent is evaluated or deployed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum ActorWeights {
+    /// The actor being trained: what SB3's `predict` uses, so the thesis's prediction tests.
+    #[default]
+    Online,
+    /// The target actor that DDPG and TD3 keep for their targets: the Polyak average
+    /// `θ' ← τθ + (1 − τ)θ'` of the trained actor's recent weights (about the last
+    /// `policy_delay / τ` updates: 400 at the thesis's settings), which smooths the updates'
+    /// noise out of the weights. Not what the thesis evaluated.
+    Target,
+}
+
+impl ActorWeights {
+    /// `"online"` or `"target"`, as the CLI and JSON outputs spell it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ActorWeights::Online => "online",
+            ActorWeights::Target => "target",
+        }
+    }
+
+    /// The file of a policy folder or checkpoint that holds these weights.
+    pub fn file(&self) -> &'static str {
+        match self {
+            ActorWeights::Online => "actor.bpk",
+            ActorWeights::Target => "actor_target.bpk",
+        }
+    }
 }
 
 /// The file of critic head `i`'s optimizer in a checkpoint directory.

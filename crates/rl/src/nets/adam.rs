@@ -7,7 +7,10 @@
 //! The per-parameter state is Burn's [`AdamState`], so optimizer records (`*_optimizer.bpk`)
 //! keep the layout Burn's `Adam` writes and either optimizer reads the other's files.
 
-use burn::optim::{AdamState, AdaptiveMomentumState, LearningRate, ModuleOptimizer, Optimizer};
+use burn::module::Module;
+use burn::optim::{
+    AdamState, AdaptiveMomentumState, GradientsParams, LearningRate, ModuleOptimizer, Optimizer,
+};
 use burn::tensor::{Device, Tensor, TensorData};
 
 /// Adam with PyTorch's defaults β = (0.9, 0.999) and the given ε, no weight decay, no AMSGrad.
@@ -120,6 +123,20 @@ impl Optimizer for FusedAdam {
         state.momentum = state.momentum.to_device(device);
         state
     }
+}
+
+/// `*module = optimizer.step(learning_rate, module, grads)` with the module moved into the step,
+/// not cloned: each parameter's buffer then has one owner, which [`FusedAdam`]
+/// updates where it lies instead of copying it first. `M::default()` is an empty placeholder
+/// (no parameters), left behind only if the step panics.
+pub(crate) fn step_in_place<M: Module + Default>(
+    optimizer: &mut ModuleOptimizer,
+    learning_rate: f64,
+    module: &mut M,
+    grads: GradientsParams,
+) {
+    let owned = std::mem::take(module);
+    *module = optimizer.step(learning_rate, owned, grads);
 }
 
 #[cfg(test)]

@@ -5,8 +5,8 @@ use burn::module::Module;
 use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Tensor};
 
-use crate::algorithms::core::step_in_place;
 use crate::error::Result;
+use crate::nets::adam::step_in_place;
 use crate::nets::mlp::{Mlp, NetArch};
 use crate::parallel::warm_pool::for_each_mut;
 use crate::rng::AgentRng;

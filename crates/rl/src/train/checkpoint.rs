@@ -14,9 +14,9 @@ use crate::buffers::replay::ReplayBuffer;
 use crate::error::{RlError, TrainError};
 use crate::goal_env::{GoalEnvSpec, GoalVecEnv};
 use crate::logging::csv::truncate_csv;
+use crate::logging::LogRow;
 use crate::rng::RngState;
 use crate::train::stats::EpisodeStats;
-use crate::train::summary::LogRow;
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> TrainError + '_ {
     move |source| TrainError::Io {

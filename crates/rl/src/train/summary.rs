@@ -1,33 +1,10 @@
-//! What a run reports: the logged rows ([`LogRow`], SB3's `progress.csv`), the thesis's
-//! summary of them ([`TrainSummary`], THESIS_CODE §2.2) and where the wall time went
-//! ([`TimeBreakdown`]).
+//! What a run reports: the thesis's summary of its logged rows ([`TrainSummary`],
+//! THESIS_CODE §2.2) and where the wall time went ([`TimeBreakdown`]).
 
 use serde::{Deserialize, Serialize};
 
 use crate::algorithms::UpdateTimes;
-
-/// A logged row (SB3 `progress.csv`).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct LogRow {
-    /// `time/total_timesteps`.
-    pub step: u64,
-    /// `time/episodes`.
-    pub episodes: u64,
-    /// `rollout/ep_rew_mean`.
-    pub ep_rew_mean: f64,
-    /// `rollout/ep_len_mean`.
-    pub ep_len_mean: f64,
-    /// `rollout/success_rate`.
-    pub success_rate: f64,
-    /// `train/actor_loss` of the last training round.
-    pub actor_loss: Option<f64>,
-    /// `train/critic_loss`.
-    pub critic_loss: Option<f64>,
-    /// `train/ent_coef`.
-    pub ent_coef: Option<f64>,
-    /// `time/fps`.
-    pub fps: f64,
-}
+use crate::logging::LogRow;
 
 /// The thesis's summary of a training log (THESIS_CODE §2.2).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

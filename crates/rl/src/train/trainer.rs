@@ -19,14 +19,14 @@ use crate::algorithms::{OffPolicyAlgorithm, Schedule, TrainFreq, UpdateTimes};
 use crate::buffers::her::{HerConfig, HerSampler};
 use crate::buffers::replay::{Batch, ReplayBuffer};
 use crate::error::{RlError, TrainError};
-use crate::logging::RunLogger;
+use crate::logging::{LogRow, RunLogger};
 use crate::rng::{AgentRng, RngState};
 use crate::train::checkpoint::{Checkpointer, Resumed, RunningEpisodes, TrainerState};
 use crate::train::evaluation::{evaluate, EpisodeEnv, EvalActions, Scores};
 use crate::train::hooks::{EvalEvent, NoHooks, RolloutEvent, StepEvent, TrainHooks};
 use crate::train::rollout::Rollout;
 use crate::train::stats::EpisodeStats;
-use crate::train::summary::{summarize, LogRow, TimeBreakdown, TrainSummary};
+use crate::train::summary::{summarize, TimeBreakdown, TrainSummary};
 
 /// Settings of the loop (the `[training]` section and what the run adds).
 #[derive(Clone, Debug, PartialEq)]
@@ -364,7 +364,7 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
         self.state.evaluations += 1;
         let scores = Scores::of(&rows);
         let t = self.state.num_timesteps;
-        self.logger.eval(t, &scores)?;
+        self.logger.eval(t, scores.means())?;
         self.times.eval_s += lap.lap();
         hooks.on_eval(&EvalEvent {
             num_timesteps: t,
