@@ -276,7 +276,18 @@ mod tests {
         let y = Tensor::<2>::full([4, 1], f32::NAN, &inner).autodiff();
         let err = critic
             .fit(&mut [adam(1e-8)], (obs, actions), y, 1.0, 1e-2, |loss| {
-                crate::algorithms::core::finite_loss(loss, "TD3", "critic", 7)
+                // The algorithms' check (`finite_loss`), written out: nets know no algorithm.
+                let value = loss.clone().into_scalar::<f32>();
+                if value.is_finite() {
+                    Ok(value)
+                } else {
+                    Err(RlError::NonFiniteLoss {
+                        algorithm: "TD3",
+                        loss: "critic",
+                        step: 7,
+                        value,
+                    })
+                }
             })
             .unwrap_err();
         assert!(
