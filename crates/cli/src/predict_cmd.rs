@@ -35,8 +35,8 @@
 //! Fig. B.1). JSON on stdout.
 
 use crate::error::InputError;
-use crate::plot::{self, Mark, Panel, Series};
 use armgym_env::{Env, OBS_LEN};
+use armgym_report::plot::{self, Mark, Panel, Series, View};
 use armgym_trajectory::{BSpline, KnotMethod, TrajectoryError};
 use nalgebra::Vector3;
 use std::io::Write;
@@ -323,7 +323,7 @@ fn render_svg(
                 format!("{} [m]", axis[u]),
                 format!("{} [m]", axis[v]),
             );
-            p.equal_aspect = true;
+            p.view = View::EqualAspect;
             p.legend = plot::LegendPosition::UpperLeft;
             p.series = vec![
                 Series::new(
@@ -354,7 +354,7 @@ fn render_svg(
             p
         })
         .collect();
-    plot::render(title, &panels, 3, (480, 500))
+    Ok(plot::render(title, &panels, 3, (480, 500))?)
 }
 
 fn round6(v: f64) -> String {

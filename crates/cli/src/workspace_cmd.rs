@@ -8,11 +8,10 @@
 use crate::csv;
 use crate::error::{load_robot_file, InputError};
 use armgym_kinematics::{sample_workspace, WorkspaceEstimate};
+use armgym_report::plot::{self, Layout, Mark, Panel, Series, Ticks, View};
 use nalgebra::Point3;
-use plotters::prelude::*;
 use rand::rngs::StdRng;
 use rand::SeedableRng;
-use std::collections::HashSet;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
@@ -156,97 +155,56 @@ fn write_atomic(
 
 /// Size of one projection's panel, title band included [px].
 const PANEL: (u32, u32) = (480, 520);
-/// Chart margin and the label areas left of and below each plotting area [px].
-const MARGIN: u32 = 12;
-const X_LABELS: u32 = 40;
-const Y_LABELS: u32 = 58;
-/// Points are drawn as discs of radius 1 px; of several falling into one 2 × 2 px cell only
-/// the first is drawn, which leaves the picture as it is and the file a fraction of the size.
-const DEDUP_PX: i32 = 2;
 
 /// Three scatter plots side by side (xy, xz, yz), all at one scale so that shapes compare, of
-/// at most [`MAX_PLOTTED`] points (see [`DEDUP_PX`]).
+/// at most [`MAX_PLOTTED`] points (an evenly strided subset; see [`Mark::Dots`] for the
+/// thinning).
 fn render_svg(
     title: &str,
     points: &[Point3<f64>],
     estimate: &WorkspaceEstimate,
 ) -> anyhow::Result<String> {
-    let plot_err = |e: &dyn std::fmt::Display| anyhow::anyhow!("cannot draw the SVG: {e}");
     let stride = points.len().div_ceil(MAX_PLOTTED).max(1);
     let drawn: Vec<&Point3<f64>> = points.iter().step_by(stride).collect();
 
-    // One scale for all panels, in metres per pixel: the largest extent plus a margin (at
-    // least 1 cm, so that a flat workspace still gets a readable axis) fits the shorter side
-    // of every plotting area, and both axes of a panel get the same scale.
+    // One scale for all panels: the largest extent plus a margin (at least 1 cm, so that a
+    // flat workspace still gets a readable axis) fits the shorter side of every plotting area.
     let span = (estimate.extent().max() * 1.08).max(0.01);
     let centre = nalgebra::center(&estimate.bbox_min, &estimate.bbox_max);
-
-    let mut svg = String::new();
-    {
-        let size = (3 * PANEL.0, PANEL.1);
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| plot_err(&e))?;
-        let root = root
-            .titled(title, ("sans-serif", 22))
-            .map_err(|e| plot_err(&e))?;
-        let panels = root.split_evenly((1, 3));
-        let axis = ["x", "y", "z"];
-        for (panel, (u, v, name)) in panels.iter().zip([
-            (0, 1, "top view"),
-            (0, 2, "side view"),
-            (1, 2, "front view"),
-        ]) {
-            let area = panel
-                .titled(
-                    &format!("{}{} ({name})", axis[u], axis[v]),
-                    ("sans-serif", 16),
-                )
-                .map_err(|e| plot_err(&e))?;
-            let (w, h) = area.dim_in_pixel();
-            let pw = f64::from(w.saturating_sub(2 * MARGIN + Y_LABELS).max(1));
-            let ph = f64::from(h.saturating_sub(2 * MARGIN + X_LABELS).max(1));
-            let per_px = span / pw.min(ph);
-            let range = |k: usize, px: f64| {
-                (centre[k] - per_px * px / 2.0)..(centre[k] + per_px * px / 2.0)
-            };
-            let mut chart = ChartBuilder::on(&area)
-                .margin(MARGIN)
-                .x_label_area_size(X_LABELS)
-                .y_label_area_size(Y_LABELS)
-                .build_cartesian_2d(range(u, pw), range(v, ph))
-                .map_err(|e| plot_err(&e))?;
-            chart
-                .configure_mesh()
-                .x_desc(format!("{} [m]", axis[u]))
-                .y_desc(format!("{} [m]", axis[v]))
-                .x_labels(6)
-                .y_labels(6)
-                .x_label_formatter(&tick)
-                .y_label_formatter(&tick)
-                .disable_mesh()
-                .draw()
-                .map_err(|e| plot_err(&e))?;
-            let mut seen = HashSet::new();
-            let colour = RGBColor(31, 119, 180);
-            let dots = drawn
-                .iter()
-                .map(|p| (p[u], p[v]))
-                .filter(|&c| {
-                    let (px, py) = chart.backend_coord(&c);
-                    seen.insert((px / DEDUP_PX, py / DEDUP_PX))
-                })
-                .map(|c| Circle::new(c, 1, colour.filled()))
-                .collect::<Vec<_>>();
-            chart.draw_series(dots).map_err(|e| plot_err(&e))?;
-        }
-        root.present().map_err(|e| plot_err(&e))?;
-    }
-    Ok(svg)
-}
-
-/// Axis tick label [m], two decimals, without the "-0.00" that rounding a tiny negative gives.
-fn tick(t: &f64) -> String {
-    let r = (t * 100.0).round() / 100.0;
-    // Adding 0.0 turns -0.0 into 0.0.
-    format!("{:.2}", r + 0.0)
+    let axis = ["x", "y", "z"];
+    let panels: Vec<Panel> = [
+        (0, 1, "top view"),
+        (0, 2, "side view"),
+        (1, 2, "front view"),
+    ]
+    .into_iter()
+    .map(|(u, v, name)| {
+        let mut p = Panel::new(
+            format!("{}{} ({name})", axis[u], axis[v]),
+            format!("{} [m]", axis[u]),
+            format!("{} [m]", axis[v]),
+        );
+        p.view = View::Centered {
+            centre: (centre[u], centre[v]),
+            span,
+        };
+        p.grid = false;
+        p.ticks = Ticks::Decimals(2);
+        p.y_label_area = 58;
+        p.series.push(Series::new(
+            "",
+            drawn.iter().map(|p| (p[u], p[v])).collect(),
+            plot::BLUE,
+            Mark::Dots,
+        ));
+        p
+    })
+    .collect();
+    let layout = Layout {
+        columns: 3,
+        panel_size: PANEL,
+        title_size: 22,
+        title_height: 0,
+    };
+    Ok(plot::render_layout(title, &panels, &layout)?)
 }

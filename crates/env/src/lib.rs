@@ -46,11 +46,13 @@
 //!   for checkpoints that continue running episodes exactly.
 //! - [`policy`]: the proportional controller and random actions.
 //! - [`stdio`]: one environment served over a line protocol to another process.
+//! - [`write_atomic`]: the workspace's one atomic file write (checkpoints, outputs).
 
 pub mod config;
 mod env;
 mod error;
 pub mod experiment;
+mod files;
 pub mod policy;
 mod snapshot;
 mod spec;
@@ -62,6 +64,7 @@ pub use config::{EnvConfig, IkConfig, IkPreset, JointProfile, RewardKind, Veloci
 pub use env::{env_rng, EndReason, Env, EnvRng, Step, StepInfo};
 pub use error::EnvError;
 pub use experiment::Experiment;
+pub use files::write_atomic;
 pub use snapshot::{EnvSnapshot, StreamState};
 pub use spec::EnvSpec;
 pub use task::{load_robot_with_tasks, Task};
