@@ -18,7 +18,8 @@
 //!   Target-box targets only).
 //! * Path: the end-effector position (the achieved goal, in metres, f64) after reset and after
 //!   every step until the episode is terminated or truncated.
-//! * Smoothing: [`armgym_trajectory::BSpline::optimize_control_points`] with degree n = 3,
+//! * Smoothing: [`armgym_trajectory::smooth_path`], i.e.
+//!   [`armgym_trajectory::BSpline::optimize_control_points`] with degree n = 3,
 //!   M = 4 control points and chord-length knots, sampled at N = 100 parameters over the
 //!   domain; Q₀ := P₀ and Q_{M−1} := P_last. The fit needs M < N_P and M > n (N_P: path points),
 //!   so a path of 4 points is fitted with M = 3, n = 2, one of 3 points with M = 2, n = 1, and a
@@ -37,17 +38,10 @@
 use crate::error::InputError;
 use armgym_env::{Env, OBS_LEN};
 use armgym_report::plot::{self, Mark, Panel, Series, View};
-use armgym_trajectory::{BSpline, KnotMethod, TrajectoryError};
+use armgym_trajectory::smoothing::{smooth_path, Smoothed, SAMPLES};
 use nalgebra::Vector3;
 use std::io::Write;
 use std::path::PathBuf;
-
-/// The thesis's smoothing: degree, control points, samples (§2.4).
-pub const DEGREE: usize = 3;
-/// Control points of the thesis's fit.
-pub const CONTROL_POINTS: usize = 4;
-/// Samples of the smoothed curve.
-pub const SAMPLES: usize = 100;
 
 /// Arguments of `armgym predict`.
 #[derive(clap::Args, Debug)]
@@ -107,128 +101,6 @@ fn parse_target(s: &str) -> Result<TargetChoice, InputError> {
             .ok_or_else(bad)?;
     }
     Ok(TargetChoice::Given(v))
-}
-
-/// The thesis's static target of a task: Target-box centre + (size_x/4, −size_y/4, 0).
-pub fn static_target(task: &armgym_env::Task) -> [f64; 3] {
-    let c = task.target.center();
-    let size = task.target.max - task.target.min;
-    [c.x + size.x / 4.0, c.y - size.y / 4.0, c.z]
-}
-
-/// A path smoothed by a B-spline.
-#[derive(Clone, Debug)]
-pub struct Smoothed {
-    /// The curve.
-    pub spline: BSpline,
-    /// Its [`SAMPLES`] samples `(u, point)`.
-    pub samples: Vec<(f64, [f64; 3])>,
-    /// Why the thesis's fit (n = 3, M = 4) could not be used; `None` when it was.
-    pub fallback: Option<String>,
-    /// Mean distance of the samples to the path polyline (m).
-    pub mean_error: f64,
-    /// Largest distance of a sample to the path polyline (m).
-    pub max_error: f64,
-}
-
-/// Distance from `p` to the polyline through `path` (to the point itself for one point).
-pub fn distance_to_polyline(p: &[f64; 3], path: &[[f64; 3]]) -> f64 {
-    let p = Vector3::from(*p);
-    if path.len() == 1 {
-        return (p - Vector3::from(path[0])).norm();
-    }
-    path.windows(2)
-        .map(|w| {
-            let (a, b) = (Vector3::from(w[0]), Vector3::from(w[1]));
-            let ab = b - a;
-            let len2 = ab.norm_squared();
-            let t = if len2 > 0.0 {
-                ((p - a).dot(&ab) / len2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            (p - (a + ab * t)).norm()
-        })
-        .fold(f64::INFINITY, f64::min)
-}
-
-/// Smooths a path as the thesis does (degree 3, 4 control points, chord-length knots, Q₀ := P₀,
-/// Q_{M−1} := P_last, 100 samples), falling back to the most control points and the highest
-/// degree that `M < N_P`, `M > n` allow for shorter paths (see the module docs).
-///
-/// # Errors
-/// Fewer than 2 points, or non-finite coordinates.
-pub fn smooth_path(path: &[[f64; 3]]) -> Result<Smoothed, TrajectoryError> {
-    let np = path.len();
-    if np < 2 {
-        return Err(TrajectoryError::TooFewPoints {
-            what: "path",
-            needed: 2,
-            got: np,
-        });
-    }
-    let mut fallback = None;
-    let spline = if np > CONTROL_POINTS {
-        fit(path, DEGREE, CONTROL_POINTS, &mut fallback)?
-    } else if np >= 3 {
-        let m = np - 1;
-        let n = (m - 1).min(DEGREE);
-        fallback = Some(format!(
-            "{np}-point path: degree {n} with {m} control points (the fit needs M < N_P and \
-             M > n; the thesis's is degree {DEGREE} with {CONTROL_POINTS})"
-        ));
-        fit(path, n, m, &mut fallback)?
-    } else {
-        fallback = Some(
-            "2-point path: no least-squares fit (M < N_P leaves M = 1); the curve is the \
-             segment P0-P1 (degree 1, 2 control points)"
-                .into(),
-        );
-        BSpline::new(1, vec![0.0, 0.0, 1.0, 1.0], path)?
-    };
-    let (a, b) = spline.domain();
-    let mut samples = Vec::with_capacity(SAMPLES);
-    let mut buf = [0.0; 3];
-    for u in armgym_trajectory::linspace(a, b, SAMPLES)? {
-        spline.eval_into(u, &mut buf)?;
-        samples.push((u, buf));
-    }
-    let errors: Vec<f64> = samples
-        .iter()
-        .map(|(_, s)| distance_to_polyline(s, path))
-        .collect();
-    let mean_error = errors.iter().sum::<f64>() / errors.len() as f64;
-    let max_error = errors.iter().copied().fold(0.0, f64::max);
-    Ok(Smoothed {
-        spline,
-        samples,
-        fallback,
-        mean_error,
-        max_error,
-    })
-}
-
-/// The thesis's `Optimize_Control_Points` (chord-length knots rebuilt from the fitted points);
-/// when those coincide (a path that did not move), the fit on its own uniform knots, which is
-/// the same curve for M = n + 1.
-fn fit(
-    path: &[[f64; 3]],
-    degree: usize,
-    m: usize,
-    fallback: &mut Option<String>,
-) -> Result<BSpline, TrajectoryError> {
-    match BSpline::optimize_control_points(path, degree, m, KnotMethod::ChordLength) {
-        Ok(s) => Ok(s),
-        Err(TrajectoryError::CoincidentPoints) => {
-            let note = "control points coincide (the path did not move): uniform knots";
-            *fallback = Some(match fallback.take() {
-                Some(f) => format!("{f}; {note}"),
-                None => note.into(),
-            });
-            BSpline::least_squares_fit(path, degree, m)
-        }
-        Err(e) => Err(e),
-    }
 }
 
 /// One episode's outcome.
@@ -387,7 +259,7 @@ pub fn run(args: &PredictArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let task = spec.task();
     let mut env = Env::new(spec.clone(), args.seed, 0);
     let (target, source) = match choice {
-        TargetChoice::Static => (static_target(task), "static"),
+        TargetChoice::Static => (task.static_target(), "static"),
         TargetChoice::Random => (env.goal(), "random"),
         TargetChoice::Given(t) => (t, "argument"),
     };
@@ -494,51 +366,6 @@ pub fn run(args: &PredictArgs, out: &mut dyn Write) -> anyhow::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn line(n: usize) -> Vec<[f64; 3]> {
-        // Unevenly spaced points on one line.
-        (0..n)
-            .map(|i| {
-                let t = (i as f64 / (n - 1) as f64).powf(1.7);
-                [0.3 + 0.05 * t, -0.1 + 0.02 * t, 0.1 - 0.03 * t]
-            })
-            .collect()
-    }
-
-    #[test]
-    fn straight_paths_give_straight_curves_at_every_length() {
-        for n in 2..=8 {
-            let path = line(n);
-            let s = smooth_path(&path).unwrap();
-            assert_eq!(s.samples.len(), SAMPLES);
-            assert_eq!(s.fallback.is_none(), n > CONTROL_POINTS, "{n} points");
-            let expect = if n == 2 {
-                2
-            } else {
-                (n - 1).min(CONTROL_POINTS)
-            };
-            assert_eq!(s.spline.num_control_points(), expect);
-            assert_eq!(s.spline.degree(), (expect - 1).min(DEGREE));
-            assert!(s.max_error < 1e-9, "{n} points: {}", s.max_error);
-            assert_eq!(s.samples[0].1, path[0]);
-            assert_eq!(s.samples[SAMPLES - 1].1, path[n - 1]);
-        }
-    }
-
-    #[test]
-    fn a_path_that_does_not_move_still_smooths() {
-        let p = [0.3, -0.1, 0.1];
-        for n in 2..=6 {
-            let s = smooth_path(&vec![p; n]).unwrap();
-            assert!(s.max_error < 1e-12, "{n} points: {}", s.max_error);
-            assert!(s
-                .samples
-                .iter()
-                .all(|(_, p)| p.iter().all(|x| x.is_finite())));
-        }
-        assert!(smooth_path(&[p]).is_err());
-        assert!(smooth_path(&[p, [f64::NAN, 0.0, 0.0]]).is_err());
-    }
 
     #[test]
     fn targets_parse_or_name_the_argument() {

@@ -3,7 +3,7 @@
 use crate::error::InputError;
 use armgym_collision::CollisionModel;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Arguments of `armgym urdf`.
 #[derive(clap::Args, Debug)]
@@ -24,33 +24,8 @@ pub fn run(args: &UrdfArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         CollisionModel::load(&args.robot).map_err(|e| InputError(e.to_string()))?;
     let text = armgym_collision::urdf::urdf(&robot, &model);
     match &args.out {
-        Some(path) => write_atomic(path, &text),
+        // A reader (a simulator watching the file) never sees a half-written URDF.
+        Some(path) => Ok(crate::files::write_atomic(path, text.as_bytes())?),
         None => Ok(out.write_all(text.as_bytes())?),
     }
-}
-
-/// Writes `text` to `path` through a temporary file in the same directory and a rename, so a
-/// reader (a simulator watching the file) never sees a half-written URDF.
-fn write_atomic(path: &Path, text: &str) -> anyhow::Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "robot.urdf".into());
-    let tmp = dir.join(format!(".{name}.tmp.{}", std::process::id()));
-    let written = std::fs::File::create(&tmp).and_then(|mut f| {
-        f.write_all(text.as_bytes())?;
-        f.sync_all()
-    });
-    if let Err(e) = written {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(anyhow::anyhow!("{}: cannot write: {e}", tmp.display()));
-    }
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        anyhow::anyhow!("{}: cannot write: {e}", path.display())
-    })
 }

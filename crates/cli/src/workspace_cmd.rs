@@ -7,12 +7,13 @@
 
 use crate::csv;
 use crate::error::{load_robot_file, InputError};
+use crate::files::write_atomic;
 use armgym_kinematics::{sample_workspace, WorkspaceEstimate};
 use armgym_report::plot::{self, Layout, Mark, Panel, Series, Ticks, View};
 use nalgebra::Point3;
 use rand::rngs::StdRng;
 use rand::SeedableRng;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Largest number of points drawn in the SVG (an evenly strided subset of the samples, which
@@ -77,13 +78,12 @@ pub fn run(args: &WorkspaceArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let estimate = WorkspaceEstimate::from_points(&points)?;
 
     let csv_path = dir.join("points.csv");
-    write_atomic(&csv_path, |w| {
-        csv::write_header(w, &["x".into(), "y".into(), "z".into()])?;
-        for p in &points {
-            csv::write_row(w, &[], &[p.x, p.y, p.z])?;
-        }
-        Ok(())
-    })?;
+    let mut text = Vec::with_capacity(64 * points.len());
+    csv::write_header(&mut text, &["x".into(), "y".into(), "z".into()])?;
+    for p in &points {
+        csv::write_row(&mut text, &[], &[p.x, p.y, p.z])?;
+    }
+    write_atomic(&csv_path, &text)?;
 
     let title = format!(
         "Reachable workspace of {} ({} samples, seed {})",
@@ -93,7 +93,7 @@ pub fn run(args: &WorkspaceArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     );
     let svg = render_svg(&title, &points, &estimate)?;
     let svg_path = dir.join("workspace.svg");
-    write_atomic(&svg_path, |w| w.write_all(svg.as_bytes()))?;
+    write_atomic(&svg_path, svg.as_bytes())?;
 
     let summary = Summary {
         robot: robot.name(),
@@ -119,38 +119,6 @@ fn default_out_dir(robot_file: &Path) -> PathBuf {
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "robot".into());
     Path::new("results").join("workspace").join(stem)
-}
-
-/// Writes `path` through a temporary file in the same directory and a rename, so a reader
-/// never sees a half-written file; the temporary file is removed on failure.
-fn write_atomic(
-    path: &Path,
-    body: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
-) -> anyhow::Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    let tmp = dir.join(format!(".{name}.tmp.{}", std::process::id()));
-    let written = std::fs::File::create(&tmp).and_then(|f| {
-        let mut w = BufWriter::new(f);
-        body(&mut w)?;
-        w.into_inner().map_err(|e| e.into_error())?.sync_all()
-    });
-    let result = written
-        .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", tmp.display()))
-        .and_then(|()| {
-            std::fs::rename(&tmp, path)
-                .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))
-        });
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
 }
 
 /// Size of one projection's panel, title band included [px].

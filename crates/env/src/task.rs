@@ -115,6 +115,15 @@ impl Task {
         Ok(task)
     }
 
+    /// The thesis's static target of the prediction test (THESIS_CODE.md §2.4): the Target
+    /// box's centre + (size_x/4, −size_y/4, 0), e.g. (0.35625, −0.0625, 0.095) m for the UR3's
+    /// E1. It lies inside the Target box (a quarter of its size from the centre).
+    pub fn static_target(&self) -> [f64; 3] {
+        let c = self.target.center();
+        let size = self.target.max - self.target.min;
+        [c.x + size.x / 4.0, c.y - size.y / 4.0, c.z]
+    }
+
     /// Reads task `name` from a parsed robot file.
     ///
     /// # Errors

@@ -307,3 +307,29 @@ fn a_user_robot_file_can_define_its_own_task() {
     let step = env.step([0.0, 0.5, -0.5]);
     assert!(step.reward < 0.0);
 }
+
+#[test]
+fn static_targets_are_the_thesis_s_and_inside_the_target_box() {
+    // THESIS_CODE.md §2.4's example for the UR3's E1.
+    let t = spec("ur3", EnvConfig::default()).task().static_target();
+    assert!(
+        close(&Vector3::from(t), &[0.35625, -0.0625, 0.095], 1e-12),
+        "{t:?}"
+    );
+    // E2's Target box is [0.2625, 0.3875] × [0.05, 0.15] × [0.0375, 0.1625] (checked above):
+    // centre (0.325, 0.10, 0.10), size (0.125, 0.10, 0.125).
+    let t = spec("ur3", EnvConfig::for_task("e2"))
+        .task()
+        .static_target();
+    assert!(
+        close(&Vector3::from(t), &[0.35625, 0.075, 0.10], 1e-12),
+        "{t:?}"
+    );
+    for (name, ..) in BOXES {
+        for task in ["e1", "e2"] {
+            let s = spec(name, EnvConfig::for_task(task));
+            let t = Vector3::from(s.task().static_target());
+            assert!(s.task().target.contains(&t), "{name} {task}: {t:?}");
+        }
+    }
+}

@@ -3,9 +3,7 @@
 //! renamed over the destination), so a crash mid-write never leaves a half-written file under
 //! the real name.
 
-use std::fs::File;
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use burn::module::Module;
 use burn::optim::ModuleOptimizer;
@@ -14,26 +12,13 @@ use burn::tensor::Bytes;
 
 use crate::error::{Result, RlError};
 
-/// Writes `bytes` to `path` atomically: to `path.tmp` first, synced, then renamed.
+/// Writes `bytes` to `path` atomically with the workspace's one [`armgym_env::write_atomic`]
+/// (temporary file, fsync, rename, fsync of the directory).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let io = |source| RlError::Io {
+    armgym_env::write_atomic(path, bytes).map_err(|source| RlError::Io {
         path: path.to_path_buf(),
         source,
-    };
-    let tmp = temp_path(path);
-    {
-        let mut file = File::create(&tmp).map_err(io)?;
-        file.write_all(bytes).map_err(io)?;
-        file.sync_all().map_err(io)?;
-    }
-    std::fs::rename(&tmp, path).map_err(io)?;
-    Ok(())
-}
-
-fn temp_path(path: &Path) -> PathBuf {
-    let mut name = path.file_name().unwrap_or_default().to_os_string();
-    name.push(".tmp");
-    path.with_file_name(name)
+    })
 }
 
 fn record_error(path: &Path, err: impl std::fmt::Display) -> RlError {

@@ -19,6 +19,8 @@
 //! | `arc_length` | [`integrate`], [`polyline_length`]: numerical arc length (Eq. 4.6) |
 //! | `grid` | [`time_grid`] (NumPy `arange`), [`linspace`] |
 //! | `points` | [`AsCoords`]: points as arrays, slices, `Vec`s or nalgebra vectors |
+//! | `polyline` | [`distance_to_polyline`]: a point's distance to a 3-D polyline |
+//! | `smoothing` | [`smooth_path`], [`Smoothed`]: the thesis's path smoothing (cubic B-spline, 4 control points) with fallbacks for short paths |
 //! | `error` | [`TrajectoryError`] |
 //!
 //! Conventions shared by the whole crate:
@@ -72,9 +74,11 @@ mod lerp;
 mod lspb;
 mod multi_segment;
 mod points;
+mod polyline;
 mod profile;
 mod quintic;
 mod slerp;
+pub mod smoothing;
 
 pub use arc_length::{integrate, polyline_length, DEFAULT_ARC_LENGTH_TOLERANCE, MAX_PANELS};
 pub use basis::{
@@ -92,6 +96,8 @@ pub use lerp::{lerp, lerp_into, lerp_point, lerp_slice};
 pub use lspb::Lspb;
 pub use multi_segment::{BlendKind, MotionState, MultiSegment, MultiSegmentSamples};
 pub use points::AsCoords;
+pub use polyline::distance_to_polyline;
 pub use profile::{Profile, ProfileState};
 pub use quintic::{BoundaryState, Quintic};
 pub use slerp::{rotation_angle_between, slerp, SLERP_NLERP_THRESHOLD};
+pub use smoothing::{smooth_path, Smoothed};
