@@ -7,6 +7,7 @@
 mod bench_collision;
 mod bench_env;
 mod bench_kinematics;
+mod bench_out;
 mod bench_train;
 mod check_cmd;
 mod collision_cmd;
@@ -67,7 +68,8 @@ enum Command {
     Predict(predict_cmd::PredictArgs),
     /// Learning curves of a run (success rate, reward, episode length): RUN_DIR/curves.svg.
     Plot(plot::PlotArgs),
-    /// Benchmarks that reproduce the thesis's tables and write a Markdown report.
+    /// Benchmarks that reproduce the thesis's tables: a Markdown report on stdout, and in a file
+    /// with --out.
     Bench {
         #[command(subcommand)]
         what: Bench,
