@@ -1,19 +1,13 @@
 //! End-to-end tests of the `armgym` binary: the CSV contract of `fk` and `ik`, exit code 2 with
 //! file and line for malformed input, and the quick kinematics benchmark.
 
+mod common;
+
+use common::{armgym, ok_stdout as stdout, path_str, robot_file, robots, temp_dir};
+
 use armgym_kinematics::{fk, jacobian, load_robot, quaternion_wxyz, singularity, Robot};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-/// The workspace's robots directory.
-fn robots() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots")
-}
-
-fn robot_file(name: &str) -> PathBuf {
-    robots().join(format!("{name}.toml"))
-}
+use std::process::Output;
 
 fn robot(name: &str) -> Robot {
     match load_robot(&robot_file(name)) {
@@ -22,48 +16,10 @@ fn robot(name: &str) -> Robot {
     }
 }
 
-/// A fresh directory under the system temp dir, unique per process and call, so tests running
-/// in parallel (and concurrent test runs) never share files.
-fn temp_dir(tag: &str) -> PathBuf {
-    static COUNTER: AtomicUsize = AtomicUsize::new(0);
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    let nanos = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.subsec_nanos());
-    let dir = std::env::temp_dir().join(format!(
-        "armgym-cli-test-{}-{n}-{nanos}-{tag}",
-        std::process::id()
-    ));
-    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
-    dir
-}
-
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
     p
-}
-
-fn armgym(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_armgym"))
-        .args(args)
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run armgym: {e}"))
-}
-
-fn path_str(p: &Path) -> &str {
-    p.to_str()
-        .unwrap_or_else(|| panic!("non-UTF-8 path {}", p.display()))
-}
-
-fn stdout(o: &Output) -> String {
-    assert!(
-        o.status.success(),
-        "armgym failed ({:?}): {}",
-        o.status.code(),
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
 /// Parses CSV output: header fields and rows of floats.

@@ -1,29 +1,10 @@
 //! End-to-end tests of `armgym collision reduce`, `armgym check` and `armgym bench collision`.
 
+mod common;
+
+use common::{armgym, path_str as s, robots, temp_dir};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn robots() -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots"))
-}
-
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armgym-cli-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn armgym(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_armgym"))
-        .args(args)
-        .output()
-        .expect("run armgym")
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 /// `--dry-run` leaves the file byte for byte; a real run on a copy writes the pairs (keeping
 /// the file's comments), and the JSON lists them with the required keys.
@@ -192,5 +173,28 @@ fn quick_collision_bench_writes_the_report() {
     ] {
         assert!(text.contains(&format!("| {label} |")), "{label}");
     }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Without `--out` a bench prints its report and writes no file (it used to overwrite the
+/// committed report by default).
+#[test]
+fn a_bench_without_out_prints_and_writes_nothing() {
+    let dir = temp_dir("bench-no-out");
+    let o = common::command()
+        .args([
+            "bench",
+            "collision",
+            "--quick",
+            "--robots-dir",
+            s(&robots()),
+        ])
+        .current_dir(&dir)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run armgym: {e}"));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("Table 5.2"));
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+    assert!(left.is_empty(), "{left:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }

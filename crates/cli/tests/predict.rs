@@ -3,23 +3,15 @@
 //! (Q₀ := P₀, Q_{M−1} := P_last, 100 samples), exit code 2 naming the argument for bad input,
 //! and the learning-curve SVG.
 
+mod common;
+
+use common::{armgym, root, temp_dir};
+
 use armgym_trajectory::{BSpline, KnotMethod};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::process::Output;
 use std::sync::OnceLock;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn armgym(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_armgym"))
-        .args(args)
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run armgym: {e}"))
-}
 
 fn stdout_json(out: &Output) -> Value {
     assert!(
@@ -31,19 +23,6 @@ fn stdout_json(out: &Output) -> Value {
     serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
         panic!("{e}: {}", String::from_utf8_lossy(&out.stdout));
     })
-}
-
-/// A fresh directory under the system temp dir, unique per process and call.
-fn temp_dir(tag: &str) -> PathBuf {
-    static COUNTER: AtomicUsize = AtomicUsize::new(0);
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    let dir = std::env::temp_dir().join(format!(
-        "armgym-predict-test-{}-{n}-{tag}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
-    dir
 }
 
 /// The tiny run all tests share, with the JSON `armgym train` printed.

@@ -2,13 +2,13 @@
 //! the uninterrupted run — same logs (but for wall times), same evaluations, final actors that
 //! act the same.
 
+mod common;
+
+use common::root;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 /// A short TD3 run on UR3 E1: small networks, checkpoints every 500 steps.
 fn train_args(out: &Path) -> Vec<String> {

@@ -1,19 +1,11 @@
 //! End-to-end tests of `armgym urdf`: stdout and `--out` give a URDF that `urdf-rs` parses, with
 //! the robot's joints; a missing robot file is exit code 2 naming the file.
 
+mod common;
+
+use common::{armgym, robot_file};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn robot_file(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../robots/{name}.toml"))
-}
-
-fn armgym(args: &[&Path]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_armgym"))
-        .args(args)
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run armgym: {e}"))
-}
 
 fn check_ur3(text: &str) {
     let u = urdf_rs::read_from_string(text).unwrap_or_else(|e| panic!("does not parse: {e}"));

@@ -1,40 +1,11 @@
 //! End-to-end tests of `armgym workspace`: the JSON summary, the CSV of points against it, the
 //! SVG, and the Epson LS3's z range against its closed form.
 
+mod common;
+
+use common::{armgym, path_str, robot_file, temp_dir};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-fn robot_file(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../robots/{name}.toml"))
-}
-
-/// A fresh directory under the system temp dir, unique per process and call.
-fn temp_dir(tag: &str) -> PathBuf {
-    static COUNTER: AtomicUsize = AtomicUsize::new(0);
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    let nanos = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.subsec_nanos());
-    let dir = std::env::temp_dir().join(format!(
-        "armgym-workspace-test-{}-{n}-{nanos}-{tag}",
-        std::process::id()
-    ));
-    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
-    dir
-}
-
-fn armgym(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_armgym"))
-        .args(args)
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run armgym: {e}"))
-}
-
-fn path_str(p: &Path) -> &str {
-    p.to_str()
-        .unwrap_or_else(|| panic!("non-UTF-8 path {}", p.display()))
-}
 
 /// Runs `armgym workspace` successfully and returns its parsed JSON summary.
 fn workspace(args: &[&str]) -> serde_json::Value {
