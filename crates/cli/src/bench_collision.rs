@@ -2,10 +2,9 @@
 //! (thesis Table 5.2 and self-collision check times); the report goes to stdout, and to
 //! `--out` when given.
 
-use crate::bench_out::{bench_error, emit};
+use crate::bench_out::{bench_error, emit, BenchCommonArgs};
 use armgym_bench::collision::{run as bench, CollisionOptions};
 use std::io::Write;
-use std::path::PathBuf;
 
 /// Arguments of `armgym bench collision`.
 #[derive(clap::Args, Debug)]
@@ -19,15 +18,9 @@ pub struct BenchCollisionArgs {
     /// Timed passes (interleaved across the variants); the median is reported.
     #[arg(long, default_value_t = 9)]
     pub repeats: usize,
-    /// Seed of all draws.
-    #[arg(long, default_value_t = 2024)]
-    pub seed: u64,
-    /// Also write the Markdown report to this file, e.g. results/bench/collision.md.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Directory holding the robot files. Default: `./robots`, else the checkout's.
-    #[arg(long)]
-    pub robots_dir: Option<PathBuf>,
+    /// Seed, report file and robots directory.
+    #[command(flatten)]
+    pub common: BenchCommonArgs,
     /// Small sizes for smoke tests (2 000 reduction samples, 500 timed, 1 pass).
     #[arg(long)]
     pub quick: bool,
@@ -39,11 +32,11 @@ pub fn run(args: &BenchCollisionArgs, out: &mut dyn Write) -> anyhow::Result<()>
         reduce_samples: args.reduce_samples,
         samples: args.samples,
         repeats: args.repeats,
-        seed: args.seed,
-        robots_dir: armgym_bench::robots_dir(args.robots_dir.as_deref()),
+        seed: args.common.seed,
+        robots_dir: args.common.robots_dir(),
         quick: args.quick,
     })
     .map_err(bench_error)?;
     out.write_all(report.as_bytes())?;
-    emit("collision", &report, args.out.as_deref())
+    emit("collision", &report, args.common.out.as_deref())
 }

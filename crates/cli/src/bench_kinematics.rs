@@ -2,10 +2,9 @@
 //! (thesis Tables 5.1 and 5.3 and the IK of environment steps); the report goes to stdout, and
 //! to `--out` when given.
 
-use crate::bench_out::{bench_error, emit};
+use crate::bench_out::{bench_error, emit, BenchCommonArgs};
 use armgym_bench::kinematics::{run as bench, KinematicsOptions};
 use std::io::Write;
-use std::path::PathBuf;
 
 /// Arguments of `armgym bench kinematics`.
 #[derive(clap::Args, Debug)]
@@ -21,18 +20,9 @@ pub struct BenchKinematicsArgs {
     /// median pass is reported. Default 11, or 1 with --quick.
     #[arg(long)]
     pub repeats: Option<usize>,
-    /// Seed of all random draws.
-    #[arg(long, default_value_t = 2024)]
-    pub seed: u64,
-    /// Also write the Markdown report to this file (directories are created), e.g.
-    /// results/bench/kinematics.md.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Directory holding the robot files (ur3.toml, …). Default: `robots` in the current
-    /// directory if it exists, else the workspace's robots directory this binary was built
-    /// from.
-    #[arg(long)]
-    pub robots_dir: Option<PathBuf>,
+    /// Seed, report file and robots directory.
+    #[command(flatten)]
+    pub common: BenchCommonArgs,
     /// Small sizes for smoke tests (500 samples, 50 IK cases, 1 pass); the timings are
     /// then only indicative.
     #[arg(long)]
@@ -45,11 +35,11 @@ pub fn run(args: &BenchKinematicsArgs, out: &mut dyn Write) -> anyhow::Result<()
         samples: args.samples,
         ik_cases: args.ik_cases,
         repeats: args.repeats,
-        seed: args.seed,
-        robots_dir: armgym_bench::robots_dir(args.robots_dir.as_deref()),
+        seed: args.common.seed,
+        robots_dir: args.common.robots_dir(),
         quick: args.quick,
     })
     .map_err(bench_error)?;
     out.write_all(report.as_bytes())?;
-    emit("kinematics", &report, args.out.as_deref())
+    emit("kinematics", &report, args.common.out.as_deref())
 }

@@ -2,7 +2,31 @@
 
 use crate::error::InputError;
 use armgym_bench::BenchError;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// Options the thesis-table benches (`bench kinematics`, `bench collision`) share.
+#[derive(clap::Args, Debug)]
+pub struct BenchCommonArgs {
+    /// Seed of all random draws.
+    #[arg(long, default_value_t = 2024)]
+    pub seed: u64,
+    /// Also write the Markdown report to this file (directories are created), e.g.
+    /// results/bench/kinematics.md.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Directory holding the robot files (ur3.toml, …). Default: `robots` in the current
+    /// directory if it exists, else the workspace's robots directory this binary was built
+    /// from.
+    #[arg(long)]
+    pub robots_dir: Option<PathBuf>,
+}
+
+impl BenchCommonArgs {
+    /// The robots directory to use.
+    pub fn robots_dir(&self) -> PathBuf {
+        armgym_bench::robots_dir(self.robots_dir.as_deref())
+    }
+}
 
 /// A bench's error as the CLI reports it: input problems exit with 2.
 pub fn bench_error(e: BenchError) -> anyhow::Error {

@@ -4,8 +4,6 @@ mod common;
 
 use common::{armgym, path_str as s, robots, temp_dir};
 
-use std::path::{Path, PathBuf};
-
 /// `--dry-run` leaves the file byte for byte; a real run on a copy writes the pairs (keeping
 /// the file's comments), and the JSON lists them with the required keys.
 #[test]

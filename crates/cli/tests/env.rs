@@ -5,8 +5,6 @@ mod common;
 
 use common::{armgym, input_error, ok_stdout, path_str as s, root, temp_dir};
 
-use std::path::{Path, PathBuf};
-
 const REASONS: [&str; 9] = [
     "success",
     "outside_search",

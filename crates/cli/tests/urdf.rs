@@ -5,7 +5,7 @@ mod common;
 
 use common::{armgym, robot_file};
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 fn check_ur3(text: &str) {
     let u = urdf_rs::read_from_string(text).unwrap_or_else(|e| panic!("does not parse: {e}"));

@@ -170,7 +170,7 @@ fn same_seed_same_output_other_seed_differs() {
 fn default_out_dir_is_named_after_the_robot_file() {
     // Run in a scratch working directory so that the default path lands there.
     let cwd = temp_dir("cwd");
-    let out = Command::new(env!("CARGO_BIN_EXE_armgym"))
+    let out = common::command()
         .args([
             "workspace",
             path_str(&robot_file("epson_ls3")),

@@ -25,6 +25,8 @@
 //! source = "where the boxes come from"
 //! ```
 
+#![warn(missing_docs)]
+
 mod aabb;
 mod collider;
 mod error;

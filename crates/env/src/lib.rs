@@ -48,6 +48,8 @@
 //! - [`stdio`]: one environment served over a line protocol to another process.
 //! - [`write_atomic`]: the workspace's one atomic file write (checkpoints, outputs).
 
+#![warn(missing_docs)]
+
 pub mod config;
 mod env;
 mod error;

@@ -16,6 +16,8 @@
 //! - [`to_modified`], [`to_standard`]: conversion between the two DH forms.
 //! - [`random_configuration`], [`sample_workspace`]: Monte Carlo workspace sampling.
 
+#![warn(missing_docs)]
+
 mod dh;
 mod error;
 mod fk;
