@@ -6,7 +6,7 @@ mod common;
 
 use common::root;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
