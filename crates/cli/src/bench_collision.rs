@@ -2,7 +2,7 @@
 //! (thesis Table 5.2 and self-collision check times); the report goes to stdout, and to
 //! `--out` when given.
 
-use crate::bench_out::{bench_error, emit, BenchCommonArgs};
+use crate::bench_out::{emit, BenchCommonArgs};
 use armgym_bench::collision::{run as bench, CollisionOptions};
 use std::io::Write;
 
@@ -35,8 +35,6 @@ pub fn run(args: &BenchCollisionArgs, out: &mut dyn Write) -> anyhow::Result<()>
         seed: args.common.seed,
         robots_dir: args.common.robots_dir(),
         quick: args.quick,
-    })
-    .map_err(bench_error)?;
-    out.write_all(report.as_bytes())?;
-    emit("collision", &report, args.common.out.as_deref())
+    });
+    emit("collision", report, true, out, args.common.out.as_deref())
 }

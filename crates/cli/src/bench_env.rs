@@ -7,7 +7,7 @@
 //! fast preset, each without and with swept collision checks (8 samples). With either option it
 //! runs that one configuration. All draws are seeded.
 
-use crate::bench_out::{bench_error, emit};
+use crate::bench_out::emit;
 use armgym_bench::env::{run as bench, EnvOptions};
 use armgym_env::IkPreset;
 use std::io::Write;
@@ -83,9 +83,6 @@ pub fn run(args: &BenchEnvArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         controller_episodes: args.controller_episodes,
         robots_dir: armgym_bench::robots_dir(args.robots_dir.as_deref()),
     };
-    let report = bench(&opts, out).map_err(bench_error)?;
-    if args.out.is_none() {
-        out.write_all(report.as_bytes())?;
-    }
-    emit("env", &report, args.out.as_deref())
+    let report = bench(&opts, out);
+    emit("env", report, args.out.is_none(), out, args.out.as_deref())
 }

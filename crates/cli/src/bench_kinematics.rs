@@ -2,7 +2,7 @@
 //! (thesis Tables 5.1 and 5.3 and the IK of environment steps); the report goes to stdout, and
 //! to `--out` when given.
 
-use crate::bench_out::{bench_error, emit, BenchCommonArgs};
+use crate::bench_out::{emit, BenchCommonArgs};
 use armgym_bench::kinematics::{run as bench, KinematicsOptions};
 use std::io::Write;
 
@@ -38,8 +38,6 @@ pub fn run(args: &BenchKinematicsArgs, out: &mut dyn Write) -> anyhow::Result<()
         seed: args.common.seed,
         robots_dir: args.common.robots_dir(),
         quick: args.quick,
-    })
-    .map_err(bench_error)?;
-    out.write_all(report.as_bytes())?;
-    emit("kinematics", &report, args.common.out.as_deref())
+    });
+    emit("kinematics", report, true, out, args.common.out.as_deref())
 }

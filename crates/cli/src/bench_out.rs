@@ -2,6 +2,7 @@
 
 use crate::error::InputError;
 use armgym_bench::BenchError;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Options the thesis-table benches (`bench kinematics`, `bench collision`) share.
@@ -29,16 +30,27 @@ impl BenchCommonArgs {
 }
 
 /// A bench's error as the CLI reports it: input problems exit with 2.
-pub fn bench_error(e: BenchError) -> anyhow::Error {
+fn bench_error(e: BenchError) -> anyhow::Error {
     match e {
         BenchError::Input(m) => InputError(m).into(),
         other => other.into(),
     }
 }
 
-/// Writes `report` to `path` when one was given (atomically, directories created) and says so
-/// on stderr; without a path nothing is written.
-pub fn emit(bench: &str, report: &str, path: Option<&Path>) -> anyhow::Result<()> {
+/// Prints a bench's `report` to `out` (unless `print` is false) and writes it to `path` when
+/// one was given (atomically, directories created), saying so on stderr; without a path no file
+/// is written.
+pub fn emit(
+    bench: &str,
+    report: Result<String, BenchError>,
+    print: bool,
+    out: &mut dyn Write,
+    path: Option<&Path>,
+) -> anyhow::Result<()> {
+    let report = report.map_err(bench_error)?;
+    if print {
+        out.write_all(report.as_bytes())?;
+    }
     if let Some(path) = path {
         crate::files::write_atomic(path, report.as_bytes())?;
         eprintln!("bench {bench}: wrote {}", path.display());

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{armgym, ok_stdout as stdout, path_str, robot_file, robots, temp_dir};
+use common::{armgym, ok_stdout as stdout, path_str, robot_file, robots, temp_dir, THESIS_LABELS};
 
 use armgym_kinematics::{fk, jacobian, load_robot, quaternion_wxyz, singularity, Robot};
 use std::path::{Path, PathBuf};
@@ -436,14 +436,7 @@ fn quick_kinematics_bench_writes_the_report() {
     ] {
         assert!(md.contains(figure), "thesis figure {figure} missing");
     }
-    for label in [
-        "UR3",
-        "IRB 120",
-        "IRB 120 ext.",
-        "IRB 14000 L",
-        "IRB 14000 R",
-        "Epson LS3",
-    ] {
+    for label in THESIS_LABELS {
         let rows = md
             .lines()
             .filter(|l| l.starts_with(&format!("| {label} |")))

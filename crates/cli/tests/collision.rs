@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{armgym, path_str as s, robots, temp_dir};
+use common::{armgym, path_str as s, robots, temp_dir, THESIS_LABELS};
 
 /// `--dry-run` leaves the file byte for byte; a real run on a copy writes the pairs (keeping
 /// the file's comments), and the JSON lists them with the required keys.
@@ -161,14 +161,7 @@ fn quick_collision_bench_writes_the_report() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(text.contains("Table 5.2"));
-    for label in [
-        "UR3",
-        "IRB 120",
-        "IRB 120 ext.",
-        "IRB 14000 L",
-        "IRB 14000 R",
-        "Epson LS3",
-    ] {
+    for label in THESIS_LABELS {
         assert!(text.contains(&format!("| {label} |")), "{label}");
     }
     let _ = std::fs::remove_dir_all(&dir);

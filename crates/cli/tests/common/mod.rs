@@ -9,6 +9,16 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+/// The thesis's six arms as its tables (and the bench reports) label them.
+pub const THESIS_LABELS: [&str; 6] = [
+    "UR3",
+    "IRB 120",
+    "IRB 120 ext.",
+    "IRB 14000 L",
+    "IRB 14000 R",
+    "Epson LS3",
+];
+
 /// The workspace root (experiments/, robots/, results/).
 pub fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
