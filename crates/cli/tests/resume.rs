@@ -47,12 +47,16 @@ fn command(args: &[String]) -> Command {
     c
 }
 
-/// Whether the run has written a complete checkpoint.
+/// Whether the run has written a complete checkpoint. Only a `step_*` folder counts, as for the
+/// trainer: `.partial-step_*` already holds
+/// `trainer_state.json` just before its rename, and a kill there leaves nothing to resume.
 fn has_checkpoint(dir: &Path) -> bool {
     std::fs::read_dir(dir.join("checkpoints"))
         .map(|d| {
-            d.filter_map(|e| e.ok())
-                .any(|e| e.path().join("trainer_state.json").is_file())
+            d.filter_map(|e| e.ok()).any(|e| {
+                e.file_name().to_string_lossy().starts_with("step_")
+                    && e.path().join("trainer_state.json").is_file()
+            })
         })
         .unwrap_or(false)
 }
