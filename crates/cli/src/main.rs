@@ -19,7 +19,9 @@ mod ik_cmd;
 mod malloc;
 mod plot;
 mod predict_cmd;
+mod report_cmd;
 mod rollout_cmd;
+mod sweep_cmd;
 mod train_cmd;
 mod urdf_cmd;
 mod workspace_cmd;
@@ -67,6 +69,12 @@ enum Command {
     Predict(predict_cmd::PredictArgs),
     /// Learning curves of a run (success rate, reward, episode length): RUN_DIR/curves.svg.
     Plot(plot::PlotArgs),
+    /// Runs a sweep file's runs (experiments × grid variants × seeds) on a local pool or as a
+    /// Slurm job array; resumable, each run ending in its prediction test.
+    Sweep(sweep_cmd::SweepArgs),
+    /// Statistics of run directories grouped by experiment and variant (median, IQM, bootstrap
+    /// intervals) beside the thesis's tables: report.md, report.csv, SVG plots.
+    Report(report_cmd::ReportArgs),
     /// Benchmarks that reproduce the thesis's tables and write a Markdown report.
     Bench {
         #[command(subcommand)]
@@ -120,6 +128,8 @@ fn main() -> ExitCode {
         Command::Eval(args) => eval_cmd::run(args, &mut out),
         Command::Predict(args) => predict_cmd::run(args, &mut out),
         Command::Plot(args) => plot::run(args, &mut out),
+        Command::Sweep(args) => sweep_cmd::run(args, &mut out),
+        Command::Report(args) => report_cmd::run(args, &mut out),
     }
     .and_then(|()| out.flush().map_err(anyhow::Error::from));
     match result {

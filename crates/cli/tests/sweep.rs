@@ -1,0 +1,405 @@
+//! `armgym sweep` and `armgym report` end to end on the CI-sized smoke sweep
+//! (sweeps/smoke.toml: 4 runs of 400 steps): a sweep killed with SIGKILL at several moments
+//! and rerun completes every run exactly once with the results of an uninterrupted sweep;
+//! damaged run directories are resumed or restarted and never reported; bad sweep files exit
+//! with code 2 naming the file and the key.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant, SystemTime};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn base(name: &str) -> PathBuf {
+    let b = std::env::temp_dir().join(format!("armgym-sweep-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&b);
+    std::fs::create_dir_all(&b).unwrap();
+    b
+}
+
+/// sweeps/smoke.toml with its experiment path made absolute and its output in `out`, with
+/// `edit` applied to the text; written into `dir`.
+fn smoke_file(dir: &Path, out: &Path, edit: &dyn Fn(String) -> String) -> PathBuf {
+    let text = std::fs::read_to_string(root().join("sweeps/smoke.toml")).unwrap();
+    let exp = root().join("experiments/smoke_ur3_e1_td3.toml");
+    let text = text
+        .replace(
+            "\"../experiments/smoke_ur3_e1_td3.toml\"",
+            &format!("{:?}", exp.display().to_string()),
+        )
+        .replace(
+            "out = \"../results/sweeps/smoke\"",
+            &format!("out = {:?}", out.display().to_string()),
+        );
+    assert!(text.contains(&out.display().to_string()), "smoke.toml's out line moved");
+    let file = dir.join(format!(
+        "smoke-{}.toml",
+        out.file_name().unwrap().to_string_lossy()
+    ));
+    std::fs::write(&file, edit(text)).unwrap();
+    file
+}
+
+fn armgym() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_armgym"));
+    c.current_dir(root());
+    c
+}
+
+fn sweep(file: &Path, extra: &[&str]) -> Output {
+    armgym()
+        .arg("sweep")
+        .arg(file)
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+/// Run directories (with a summary or not) under a sweep's output: `…/seed<S>`.
+fn run_dirs(out: &Path) -> Vec<PathBuf> {
+    let mut v = Vec::new();
+    for exp in std::fs::read_dir(out).into_iter().flatten().flatten() {
+        for var in std::fs::read_dir(exp.path()).into_iter().flatten().flatten() {
+            for s in std::fs::read_dir(var.path()).into_iter().flatten().flatten() {
+                if s.path().is_dir() && s.file_name().to_string_lossy().starts_with("seed") {
+                    v.push(s.path());
+                }
+            }
+        }
+    }
+    v.sort();
+    v
+}
+
+/// progress.csv without its wall-clock columns (time/fps, time/time_elapsed).
+fn progress(dir: &Path) -> Vec<String> {
+    std::fs::read_to_string(dir.join("progress.csv"))
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            assert_eq!(f.len(), 11, "a whole row: {l}");
+            [&f[..2], &f[4..]].concat().join(",")
+        })
+        .collect()
+}
+
+/// A prediction file's JSON without its run_dir.
+fn prediction(dir: &Path, file: &str) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join(file)).unwrap();
+    let mut v: serde_json::Value = serde_json::Deserializer::from_str(&text)
+        .into_iter()
+        .next()
+        .unwrap()
+        .unwrap();
+    v.as_object_mut().unwrap().remove("run_dir");
+    v
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+/// The same results: logs (but for wall times), summaries' counts, both prediction tests.
+fn assert_same_run(a: &Path, b: &Path) {
+    assert_eq!(progress(a), progress(b), "progress.csv of {}", b.display());
+    for f in ["eval_prediction.txt", "eval_prediction_target.txt"] {
+        assert_eq!(prediction(a, f), prediction(b, f), "{f} of {}", b.display());
+    }
+    let (s, t) = (summary(a), summary(b));
+    for key in [
+        "total_timesteps",
+        "n_updates",
+        "rows",
+        "first_step_at_criterion",
+        "fraction_at_criterion",
+        "mean_reward_from_criterion",
+    ] {
+        assert_eq!(s[key], t[key], "summary {key} of {}", b.display());
+    }
+}
+
+fn any(out: &Path, f: &dyn Fn(&Path) -> bool) -> bool {
+    run_dirs(out).iter().any(|d| f(d))
+}
+
+fn has_checkpoint(d: &Path) -> bool {
+    std::fs::read_dir(d.join("checkpoints"))
+        .map(|r| {
+            r.flatten()
+                .any(|e| e.path().join("trainer_state.json").is_file())
+        })
+        .unwrap_or(false)
+}
+
+/// Processes whose command line names `dir` (children an interrupted sweep left behind).
+#[cfg(target_os = "linux")]
+fn processes_in(dir: &Path) -> usize {
+    let needle = dir.display().to_string();
+    std::fs::read_dir("/proc")
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter(|e| {
+            std::fs::read(e.path().join("cmdline"))
+                .map(|c| String::from_utf8_lossy(&c).contains(&needle))
+                .unwrap_or(false)
+        })
+        .count()
+}
+
+#[test]
+fn a_sweep_killed_at_several_moments_completes_each_run_once_as_the_uninterrupted_one() {
+    let b = base("kill");
+    let whole = b.join("whole");
+    let file_whole = smoke_file(&b, &whole, &|t| t);
+    let o = sweep(&file_whole, &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("4 completed, 0 already done, 0 failed"), "{}", text(&o));
+    let whole_runs = run_dirs(&whole);
+    assert_eq!(whole_runs.len(), 4);
+
+    let cut = b.join("cut");
+    let file_cut = smoke_file(&b, &cut, &|t| t);
+    // Kill points: at once (children starting), after a first checkpoint, after a first run
+    // has trained (between training and its prediction test), after a first run is done.
+    let moments: [(&str, &dyn Fn(&Path) -> bool); 4] = [
+        ("start", &|_| true),
+        ("checkpoint", &|d| has_checkpoint(d)),
+        ("trained", &|d| d.join("summary.json").is_file()),
+        ("done", &|d| d.join("eval_prediction_target.txt").is_file()),
+    ];
+    let mut kills = 0;
+    for (name, cond) in moments {
+        let mut child = armgym()
+            .arg("sweep")
+            .arg(&file_cut)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let t0 = Instant::now();
+        while !any(&cut, cond) && t0.elapsed() < Duration::from_secs(120) {
+            if child.try_wait().unwrap().is_some() {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        if name == "start" {
+            std::thread::sleep(Duration::from_millis(300));
+        }
+        let finished = child.try_wait().unwrap().is_some();
+        child.kill().ok(); // SIGKILL
+        child.wait().unwrap();
+        if !finished {
+            kills += 1;
+        }
+        // The children die with the sweep (no orphan keeps writing a run directory).
+        #[cfg(target_os = "linux")]
+        {
+            let t = Instant::now();
+            while processes_in(&cut) > 0 && t.elapsed() < Duration::from_secs(10) {
+                std::thread::sleep(Duration::from_millis(50));
+            }
+            assert_eq!(processes_in(&cut), 0, "children left after the kill at {name}");
+        }
+        eprintln!("killed at {name} after {:.1} s (finished before: {finished})", t0.elapsed().as_secs_f64());
+    }
+    assert!(kills >= 2, "only {kills} sweeps were killed before they finished");
+    let o = sweep(&file_cut, &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    let cut_runs = run_dirs(&cut);
+    assert_eq!(cut_runs.len(), 4);
+    for (a, c) in whole_runs.iter().zip(&cut_runs) {
+        assert_eq!(a.strip_prefix(&whole).unwrap(), c.strip_prefix(&cut).unwrap());
+        assert_same_run(a, c);
+    }
+    // Exactly once: a rerun finds everything done and touches nothing.
+    let stamp = |d: &Path| -> SystemTime {
+        std::fs::metadata(d.join("summary.json")).unwrap().modified().unwrap()
+    };
+    let before: Vec<SystemTime> = cut_runs.iter().map(|d| stamp(d)).collect();
+    let o = sweep(&file_cut, &[]);
+    assert!(text(&o).contains("0 completed, 4 already done, 0 failed"), "{}", text(&o));
+    assert!(!text(&o).contains("children"), "a rerun started children: {}", text(&o));
+    let after: Vec<SystemTime> = cut_runs.iter().map(|d| stamp(d)).collect();
+    assert_eq!(before, after);
+    let st = sweep(&file_cut, &["--status"]);
+    assert!(text(&st).contains("4 runs: done 4"), "{}", text(&st));
+
+    // The report: two groups (the two learning rates) of two seeds each; the IQM of two
+    // values is their mean.
+    let rep = b.join("report");
+    let o = armgym()
+        .args(["report", &cut.display().to_string(), "--out", &rep.display().to_string()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let csv = std::fs::read_to_string(rep.join("report.csv")).unwrap();
+    let md = std::fs::read_to_string(rep.join("report.md")).unwrap();
+    assert!(md.contains("## Table 5.4") && md.contains("## Table 5.8"), "{md}");
+    for (lr, runs) in [("0.0003", &cut_runs[..2]), ("0.001", &cut_runs[2..])] {
+        let group = format!("smoke_ur3_e1_td3/learning_rate-{lr}");
+        assert!(runs.iter().all(|r| r.to_string_lossy().contains(&group)));
+        let row = csv
+            .lines()
+            .find(|l| l.starts_with(&format!("{group},")) && l.contains(",5.4,fraction_at_criterion,"))
+            .unwrap_or_else(|| panic!("no row for {group} in\n{csv}"));
+        let f: Vec<&str> = row.split(',').collect();
+        assert_eq!(f[6], "2", "n of {group}");
+        let mean: f64 = runs
+            .iter()
+            .map(|r| summary(r)["fraction_at_criterion"].as_f64().unwrap())
+            .sum::<f64>()
+            / 2.0;
+        let iqm: f64 = f[9].parse().unwrap();
+        assert!((iqm - mean).abs() < 1e-12, "{group}: IQM {iqm} vs mean {mean}");
+        let thesis: f64 = f[13].parse().unwrap();
+        assert!((thesis - 0.9661).abs() < 1e-12, "thesis figure of Table 5.4 TD3: {thesis}");
+        assert!(rep.join(format!("curves/smoke_ur3_e1_td3__learning_rate-{lr}.svg")).is_file());
+    }
+    assert!(rep.join("table_5_4.svg").is_file() && rep.join("table_5_8.svg").is_file());
+    let _ = std::fs::remove_dir_all(&b);
+}
+
+#[test]
+fn damaged_run_directories_are_resumed_or_restarted_and_never_reported() {
+    let b = base("damage");
+    let one = |t: String| {
+        t.replace("seeds = [0, 1]", "seeds = [0]")
+            .replace("[0.001, 0.0003]", "[0.001]")
+    };
+    let reference = b.join("reference");
+    let o = sweep(&smoke_file(&b, &reference, &one), &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    let out = b.join("out");
+    let file = smoke_file(&b, &out, &one);
+    let o = sweep(&file, &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    let (r, d) = (run_dirs(&reference)[0].clone(), run_dirs(&out)[0].clone());
+    assert_same_run(&r, &d);
+    let report = |what: &str| {
+        let o = armgym()
+            .args(["report", &out.display().to_string()])
+            .args(["--out", &b.join("rep").display().to_string()])
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{what}: a damaged run was reported: {}", text(&o));
+        assert!(text(&o).contains("no complete run"), "{}", text(&o));
+    };
+    let half = |p: &Path| {
+        let t = std::fs::read(p).unwrap();
+        std::fs::write(p, &t[..t.len() / 2]).unwrap();
+    };
+
+    // 1. summary.json cut in half: resumed from the final checkpoint, summary rewritten.
+    half(&d.join("summary.json"));
+    report("half summary");
+    let o = sweep(&file, &[]);
+    assert!(text(&o).contains("1 completed"), "{}", text(&o));
+    assert!(text(&o).contains("resuming from"), "{}", text(&o));
+    assert_same_run(&r, &d);
+
+    // 2. A prediction file cut in half: only the prediction test runs again.
+    let trained_at = std::fs::metadata(d.join("summary.json")).unwrap().modified().unwrap();
+    half(&d.join("eval_prediction.txt"));
+    report("half prediction");
+    let o = sweep(&file, &[]);
+    assert!(text(&o).contains("trained; running the prediction test"), "{}", text(&o));
+    assert_eq!(
+        std::fs::metadata(d.join("summary.json")).unwrap().modified().unwrap(),
+        trained_at,
+        "the run was trained again"
+    );
+    assert_same_run(&r, &d);
+
+    // 3. No checkpoint and a half-written row in progress.csv: restarted from nothing.
+    std::fs::remove_dir_all(d.join("checkpoints")).unwrap();
+    std::fs::remove_file(d.join("summary.json")).unwrap();
+    let mut p = std::fs::read_to_string(d.join("progress.csv")).unwrap();
+    p.push_str("123,4,5");
+    std::fs::write(d.join("progress.csv"), p).unwrap();
+    let o = sweep(&file, &[]);
+    assert!(text(&o).contains("restarting"), "{}", text(&o));
+    assert_same_run(&r, &d);
+
+    // 4. The newest checkpoint's agent files overwritten: resuming fails, the run restarts.
+    std::fs::remove_file(d.join("summary.json")).unwrap();
+    let mut ckpts: Vec<PathBuf> = std::fs::read_dir(d.join("checkpoints"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    ckpts.sort();
+    for f in std::fs::read_dir(ckpts.last().unwrap().join("agent")).unwrap().flatten() {
+        std::fs::write(f.path(), b"not a burnpack").unwrap();
+    }
+    let o = sweep(&file, &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("restarting from nothing"), "{}", text(&o));
+    assert_same_run(&r, &d);
+    let _ = std::fs::remove_dir_all(&b);
+}
+
+#[test]
+fn bad_sweep_files_exit_2_naming_the_file_and_the_key() {
+    let b = base("bad");
+    let out = b.join("out");
+    let cases: [(&str, &dyn Fn(String) -> String, &str); 6] = [
+        ("unknown key", &|t| t.replace("seeds =", "seedz ="), "seedz"),
+        (
+            "unknown override",
+            &|t| t.replace("eval_every = 0", "eval_evry = 0"),
+            "eval_evry",
+        ),
+        (
+            "bad override value",
+            &|t| t.replace("log_interval = 2", "log_interval = \"often\""),
+            "log_interval",
+        ),
+        (
+            "missing experiment",
+            &|t| t.replace("smoke_ur3_e1_td3.toml\"", "no_such_experiment.toml\""),
+            "no_such_experiment.toml",
+        ),
+        (
+            "grid not a list",
+            &|t| t.replace("[0.001, 0.0003]", "0.001"),
+            "agent.learning_rate",
+        ),
+        ("bad toml", &|t| t.replace("seeds = [0, 1]", "seeds = [0, 1"), "seeds"),
+    ];
+    for (what, edit, key) in cases {
+        let file = smoke_file(&b, &out, edit);
+        let o = sweep(&file, &["--dry-run"]);
+        let t = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{what}: {t}");
+        assert!(t.contains(&file.display().to_string()), "{what}: file not named: {t}");
+        assert!(t.contains(key), "{what}: key {key} not named: {t}");
+        assert!(!t.contains("panicked"), "{what}: {t}");
+        assert!(!out.exists(), "{what}: a run was started");
+    }
+    // A valid file's dry run lists the four runs and starts nothing.
+    let file = smoke_file(&b, &out, &|t| t);
+    let o = sweep(&file, &["--dry-run"]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(text(&o).matches(" pending ").count(), 4, "{}", text(&o));
+    let s = sweep(&file, &["--backend", "slurm", "--dry-run"]);
+    assert!(s.status.success(), "{}", text(&s));
+    let script = String::from_utf8_lossy(&s.stdout);
+    assert!(script.contains("#SBATCH --array=0-3%2"), "{script}");
+    assert!(script.contains("#SBATCH --cpus-per-task=1"), "{script}");
+    assert!(script.contains("--run-index \"$SLURM_ARRAY_TASK_ID\""), "{script}");
+    assert!(!out.join("slurm").exists(), "--dry-run wrote the script");
+    let _ = std::fs::remove_dir_all(&b);
+}
