@@ -67,7 +67,15 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         write!(out, "{}", status::status_table(&runs))?;
         if let Some(q) = slurm::queue(&spec.name) {
             writeln!(out, "squeue (armgym-{}):", spec.name)?;
-            write!(out, "{}", if q.trim().is_empty() { "  (no jobs)\n" } else { &q })?;
+            write!(
+                out,
+                "{}",
+                if q.trim().is_empty() {
+                    "  (no jobs)\n"
+                } else {
+                    &q
+                }
+            )?;
         }
         return Ok(());
     }
@@ -136,7 +144,13 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> anyhow::Result<()> {
                         }
                         _ => command_line(&exe, &child_args(r, Stage::Train)),
                     };
-                    writeln!(out, "{:>4} {:<8} {}  {next}", r.index, st.word(), r.dir.display())?;
+                    writeln!(
+                        out,
+                        "{:>4} {:<8} {}  {next}",
+                        r.index,
+                        st.word(),
+                        r.dir.display()
+                    )?;
                 }
                 return Ok(());
             }

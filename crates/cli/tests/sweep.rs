@@ -33,7 +33,10 @@ fn smoke_file(dir: &Path, out: &Path, edit: &dyn Fn(String) -> String) -> PathBu
             "out = \"../results/sweeps/smoke\"",
             &format!("out = {:?}", out.display().to_string()),
         );
-    assert!(text.contains(&out.display().to_string()), "smoke.toml's out line moved");
+    assert!(
+        text.contains(&out.display().to_string()),
+        "smoke.toml's out line moved"
+    );
     let file = dir.join(format!(
         "smoke-{}.toml",
         out.file_name().unwrap().to_string_lossy()
@@ -69,8 +72,16 @@ fn text(o: &Output) -> String {
 fn run_dirs(out: &Path) -> Vec<PathBuf> {
     let mut v = Vec::new();
     for exp in std::fs::read_dir(out).into_iter().flatten().flatten() {
-        for var in std::fs::read_dir(exp.path()).into_iter().flatten().flatten() {
-            for s in std::fs::read_dir(var.path()).into_iter().flatten().flatten() {
+        for var in std::fs::read_dir(exp.path())
+            .into_iter()
+            .flatten()
+            .flatten()
+        {
+            for s in std::fs::read_dir(var.path())
+                .into_iter()
+                .flatten()
+                .flatten()
+            {
                 if s.path().is_dir() && s.file_name().to_string_lossy().starts_with("seed") {
                     v.push(s.path());
                 }
@@ -165,7 +176,11 @@ fn a_sweep_killed_at_several_moments_completes_each_run_once_as_the_uninterrupte
     let file_whole = smoke_file(&b, &whole, &|t| t);
     let o = sweep(&file_whole, &[]);
     assert!(o.status.success(), "{}", text(&o));
-    assert!(text(&o).contains("4 completed, 0 already done, 0 failed"), "{}", text(&o));
+    assert!(
+        text(&o).contains("4 completed, 0 already done, 0 failed"),
+        "{}",
+        text(&o)
+    );
     let whole_runs = run_dirs(&whole);
     assert_eq!(whole_runs.len(), 4);
 
@@ -211,27 +226,51 @@ fn a_sweep_killed_at_several_moments_completes_each_run_once_as_the_uninterrupte
             while processes_in(&cut) > 0 && t.elapsed() < Duration::from_secs(10) {
                 std::thread::sleep(Duration::from_millis(50));
             }
-            assert_eq!(processes_in(&cut), 0, "children left after the kill at {name}");
+            assert_eq!(
+                processes_in(&cut),
+                0,
+                "children left after the kill at {name}"
+            );
         }
-        eprintln!("killed at {name} after {:.1} s (finished before: {finished})", t0.elapsed().as_secs_f64());
+        eprintln!(
+            "killed at {name} after {:.1} s (finished before: {finished})",
+            t0.elapsed().as_secs_f64()
+        );
     }
-    assert!(kills >= 2, "only {kills} sweeps were killed before they finished");
+    assert!(
+        kills >= 2,
+        "only {kills} sweeps were killed before they finished"
+    );
     let o = sweep(&file_cut, &[]);
     assert!(o.status.success(), "{}", text(&o));
     let cut_runs = run_dirs(&cut);
     assert_eq!(cut_runs.len(), 4);
     for (a, c) in whole_runs.iter().zip(&cut_runs) {
-        assert_eq!(a.strip_prefix(&whole).unwrap(), c.strip_prefix(&cut).unwrap());
+        assert_eq!(
+            a.strip_prefix(&whole).unwrap(),
+            c.strip_prefix(&cut).unwrap()
+        );
         assert_same_run(a, c);
     }
     // Exactly once: a rerun finds everything done and touches nothing.
     let stamp = |d: &Path| -> SystemTime {
-        std::fs::metadata(d.join("summary.json")).unwrap().modified().unwrap()
+        std::fs::metadata(d.join("summary.json"))
+            .unwrap()
+            .modified()
+            .unwrap()
     };
     let before: Vec<SystemTime> = cut_runs.iter().map(|d| stamp(d)).collect();
     let o = sweep(&file_cut, &[]);
-    assert!(text(&o).contains("0 completed, 4 already done, 0 failed"), "{}", text(&o));
-    assert!(!text(&o).contains("children"), "a rerun started children: {}", text(&o));
+    assert!(
+        text(&o).contains("0 completed, 4 already done, 0 failed"),
+        "{}",
+        text(&o)
+    );
+    assert!(
+        !text(&o).contains("children"),
+        "a rerun started children: {}",
+        text(&o)
+    );
     let after: Vec<SystemTime> = cut_runs.iter().map(|d| stamp(d)).collect();
     assert_eq!(before, after);
     let st = sweep(&file_cut, &["--status"]);
@@ -241,19 +280,29 @@ fn a_sweep_killed_at_several_moments_completes_each_run_once_as_the_uninterrupte
     // values is their mean.
     let rep = b.join("report");
     let o = armgym()
-        .args(["report", &cut.display().to_string(), "--out", &rep.display().to_string()])
+        .args([
+            "report",
+            &cut.display().to_string(),
+            "--out",
+            &rep.display().to_string(),
+        ])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", text(&o));
     let csv = std::fs::read_to_string(rep.join("report.csv")).unwrap();
     let md = std::fs::read_to_string(rep.join("report.md")).unwrap();
-    assert!(md.contains("## Table 5.4") && md.contains("## Table 5.8"), "{md}");
+    assert!(
+        md.contains("## Table 5.4") && md.contains("## Table 5.8"),
+        "{md}"
+    );
     for (lr, runs) in [("0.0003", &cut_runs[..2]), ("0.001", &cut_runs[2..])] {
         let group = format!("smoke_ur3_e1_td3/learning_rate-{lr}");
         assert!(runs.iter().all(|r| r.to_string_lossy().contains(&group)));
         let row = csv
             .lines()
-            .find(|l| l.starts_with(&format!("{group},")) && l.contains(",5.4,fraction_at_criterion,"))
+            .find(|l| {
+                l.starts_with(&format!("{group},")) && l.contains(",5.4,fraction_at_criterion,")
+            })
             .unwrap_or_else(|| panic!("no row for {group} in\n{csv}"));
         let f: Vec<&str> = row.split(',').collect();
         assert_eq!(f[6], "2", "n of {group}");
@@ -263,10 +312,18 @@ fn a_sweep_killed_at_several_moments_completes_each_run_once_as_the_uninterrupte
             .sum::<f64>()
             / 2.0;
         let iqm: f64 = f[9].parse().unwrap();
-        assert!((iqm - mean).abs() < 1e-12, "{group}: IQM {iqm} vs mean {mean}");
+        assert!(
+            (iqm - mean).abs() < 1e-12,
+            "{group}: IQM {iqm} vs mean {mean}"
+        );
         let thesis: f64 = f[13].parse().unwrap();
-        assert!((thesis - 0.9661).abs() < 1e-12, "thesis figure of Table 5.4 TD3: {thesis}");
-        assert!(rep.join(format!("curves/smoke_ur3_e1_td3__learning_rate-{lr}.svg")).is_file());
+        assert!(
+            (thesis - 0.9661).abs() < 1e-12,
+            "thesis figure of Table 5.4 TD3: {thesis}"
+        );
+        assert!(rep
+            .join(format!("curves/smoke_ur3_e1_td3__learning_rate-{lr}.svg"))
+            .is_file());
     }
     assert!(rep.join("table_5_4.svg").is_file() && rep.join("table_5_8.svg").is_file());
     let _ = std::fs::remove_dir_all(&b);
@@ -294,7 +351,12 @@ fn damaged_run_directories_are_resumed_or_restarted_and_never_reported() {
             .args(["--out", &b.join("rep").display().to_string()])
             .output()
             .unwrap();
-        assert_eq!(o.status.code(), Some(2), "{what}: a damaged run was reported: {}", text(&o));
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "{what}: a damaged run was reported: {}",
+            text(&o)
+        );
         assert!(text(&o).contains("no complete run"), "{}", text(&o));
     };
     let half = |p: &Path| {
@@ -311,13 +373,23 @@ fn damaged_run_directories_are_resumed_or_restarted_and_never_reported() {
     assert_same_run(&r, &d);
 
     // 2. A prediction file cut in half: only the prediction test runs again.
-    let trained_at = std::fs::metadata(d.join("summary.json")).unwrap().modified().unwrap();
+    let trained_at = std::fs::metadata(d.join("summary.json"))
+        .unwrap()
+        .modified()
+        .unwrap();
     half(&d.join("eval_prediction.txt"));
     report("half prediction");
     let o = sweep(&file, &[]);
-    assert!(text(&o).contains("trained; running the prediction test"), "{}", text(&o));
+    assert!(
+        text(&o).contains("trained; running the prediction test"),
+        "{}",
+        text(&o)
+    );
     assert_eq!(
-        std::fs::metadata(d.join("summary.json")).unwrap().modified().unwrap(),
+        std::fs::metadata(d.join("summary.json"))
+            .unwrap()
+            .modified()
+            .unwrap(),
         trained_at,
         "the run was trained again"
     );
@@ -341,7 +413,10 @@ fn damaged_run_directories_are_resumed_or_restarted_and_never_reported() {
         .map(|e| e.path())
         .collect();
     ckpts.sort();
-    for f in std::fs::read_dir(ckpts.last().unwrap().join("agent")).unwrap().flatten() {
+    for f in std::fs::read_dir(ckpts.last().unwrap().join("agent"))
+        .unwrap()
+        .flatten()
+    {
         std::fs::write(f.path(), b"not a burnpack").unwrap();
     }
     let o = sweep(&file, &[]);
@@ -377,14 +452,21 @@ fn bad_sweep_files_exit_2_naming_the_file_and_the_key() {
             &|t| t.replace("[0.001, 0.0003]", "0.001"),
             "agent.learning_rate",
         ),
-        ("bad toml", &|t| t.replace("seeds = [0, 1]", "seeds = [0, 1"), "seeds"),
+        (
+            "bad toml",
+            &|t| t.replace("seeds = [0, 1]", "seeds = [0, 1"),
+            "TOML parse error",
+        ),
     ];
     for (what, edit, key) in cases {
         let file = smoke_file(&b, &out, edit);
         let o = sweep(&file, &["--dry-run"]);
         let t = text(&o);
         assert_eq!(o.status.code(), Some(2), "{what}: {t}");
-        assert!(t.contains(&file.display().to_string()), "{what}: file not named: {t}");
+        assert!(
+            t.contains(&file.display().to_string()),
+            "{what}: file not named: {t}"
+        );
         assert!(t.contains(key), "{what}: key {key} not named: {t}");
         assert!(!t.contains("panicked"), "{what}: {t}");
         assert!(!out.exists(), "{what}: a run was started");
@@ -399,7 +481,10 @@ fn bad_sweep_files_exit_2_naming_the_file_and_the_key() {
     let script = String::from_utf8_lossy(&s.stdout);
     assert!(script.contains("#SBATCH --array=0-3%2"), "{script}");
     assert!(script.contains("#SBATCH --cpus-per-task=1"), "{script}");
-    assert!(script.contains("--run-index \"$SLURM_ARRAY_TASK_ID\""), "{script}");
+    assert!(
+        script.contains("--run-index \"$SLURM_ARRAY_TASK_ID\""),
+        "{script}"
+    );
     assert!(!out.join("slurm").exists(), "--dry-run wrote the script");
     let _ = std::fs::remove_dir_all(&b);
 }

@@ -40,7 +40,10 @@ impl Run {
     /// Whether the agent keeps a target actor (DDPG, TD3), so the prediction test also runs
     /// with it.
     pub fn has_target_actor(&self) -> bool {
-        !matches!(self.resolved.run.algorithm, armgym_rl::schema::AlgorithmConfig::Sac(_))
+        !matches!(
+            self.resolved.run.algorithm,
+            armgym_rl::schema::AlgorithmConfig::Sac(_)
+        )
     }
 
     /// `experiment/variant/seedS`, the run's name in messages.
@@ -154,9 +157,8 @@ pub fn expand(spec: &SweepSpec) -> Result<Vec<Run>> {
                 "{sweep}: key `experiments`: two experiments are named {experiment}"
             )));
         }
-        let doc = read_experiment(file).map_err(|e| {
-            SweepError::Input(format!("{sweep}: key `experiments`: {e}"))
-        })?;
+        let doc = read_experiment(file)
+            .map_err(|e| SweepError::Input(format!("{sweep}: key `experiments`: {e}")))?;
         for (variant, grid_sets) in &variants {
             for &seed in &spec.seeds {
                 let mut overrides: Vec<String> = spec

@@ -54,7 +54,11 @@ pub struct Outcome {
 /// Workers for a thread budget: at most `requested` (default: all the cores), and never so
 /// many that workers × threads exceeds the cores; at least one. The note says when the
 /// request was cut.
-pub fn worker_budget(requested: Option<usize>, threads: usize, cores: usize) -> (usize, Option<String>) {
+pub fn worker_budget(
+    requested: Option<usize>,
+    threads: usize,
+    cores: usize,
+) -> (usize, Option<String>) {
     let fit = (cores / threads.max(1)).max(1);
     match requested {
         Some(w) if w > fit => (
@@ -106,8 +110,7 @@ fn stages_for(run: &Run, state: &RunState) -> VecDeque<Stage> {
     let online_ok = trained_already
         && state::read_prediction(&run.dir.join(state::PREDICTION_FILE), "online").is_some();
     let target_ok = trained_already
-        && state::read_prediction(&run.dir.join(state::PREDICTION_TARGET_FILE), "target")
-            .is_some();
+        && state::read_prediction(&run.dir.join(state::PREDICTION_TARGET_FILE), "target").is_some();
     if !matches!(state, RunState::Done) {
         if !online_ok {
             s.push_back(Stage::Predict { target: false });
@@ -187,7 +190,10 @@ pub fn run_local(runs: &[Run], opts: &LocalOptions) -> Result<Outcome> {
             };
             let Some(lock) = try_lock(&run.dir)? else {
                 out.busy.push(run.label());
-                say(&mp, format!("{}: busy (another process holds its lock)", run.label()));
+                say(
+                    &mp,
+                    format!("{}: busy (another process holds its lock)", run.label()),
+                );
                 continue;
             };
             let mut st = state::inspect(run);
@@ -198,7 +204,10 @@ pub fn run_local(runs: &[Run], opts: &LocalOptions) -> Result<Outcome> {
                 } else {
                     out.failed.push((run.label(), f.clone()));
                     finished_steps += run.total_timesteps();
-                    say(&mp, format!("{}: failed before (--retry-failed retries it)", run.label()));
+                    say(
+                        &mp,
+                        format!("{}: failed before (--retry-failed retries it)", run.label()),
+                    );
                     continue;
                 }
             }
@@ -213,12 +222,19 @@ pub fn run_local(runs: &[Run], opts: &LocalOptions) -> Result<Outcome> {
             let bar = mp.add(ProgressBar::new(run.total_timesteps()));
             bar.set_style(run_style.clone());
             bar.set_prefix(run.label());
-            say(&mp, format!("{}: {}", run.label(), match &st {
-                RunState::Resume(c) => format!("resuming from {}", c.display()),
-                RunState::Trained => "trained; running the prediction test".into(),
-                RunState::Restart => "restarting (no usable checkpoint)".into(),
-                _ => "starting".into(),
-            }));
+            say(
+                &mp,
+                format!(
+                    "{}: {}",
+                    run.label(),
+                    match &st {
+                        RunState::Resume(c) => format!("resuming from {}", c.display()),
+                        RunState::Trained => "trained; running the prediction test".into(),
+                        RunState::Restart => "restarting (no usable checkpoint)".into(),
+                        _ => "starting".into(),
+                    }
+                ),
+            );
             jobs.push(Job {
                 run,
                 _lock: lock,
@@ -258,7 +274,9 @@ pub fn run_local(runs: &[Run], opts: &LocalOptions) -> Result<Outcome> {
                                 stage: "check".into(),
                                 exit_code: None,
                                 signal: None,
-                                stderr_tail: "all stages succeeded but the run directory is not complete".into(),
+                                stderr_tail:
+                                    "all stages succeeded but the run directory is not complete"
+                                        .into(),
                             };
                             state::write_failure(&j.run.dir, &f)?;
                             out.failed.push((label.clone(), f));
@@ -330,7 +348,9 @@ pub fn run_local(runs: &[Run], opts: &LocalOptions) -> Result<Outcome> {
                 format!(
                     "{label}: FAILED in {} (exit {}): {}",
                     stage.name(),
-                    f.exit_code.map(|c| c.to_string()).unwrap_or_else(|| format!("signal {}", f.signal.unwrap_or(0))),
+                    f.exit_code
+                        .map(|c| c.to_string())
+                        .unwrap_or_else(|| format!("signal {}", f.signal.unwrap_or(0))),
                     child::log_tail(&j.run.dir, 1)
                 ),
             );

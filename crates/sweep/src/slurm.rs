@@ -113,7 +113,14 @@ pub fn submit(job: &ArrayJob) -> Result<String> {
 /// The sweep's jobs in Slurm's queue (`squeue`), when Slurm is there: lines `JOBID STATE`.
 pub fn queue(name: &str) -> Option<String> {
     let out = Command::new("squeue")
-        .args(["-h", "-r", "-n", &format!("armgym-{name}"), "-o", "%i %T %M"])
+        .args([
+            "-h",
+            "-r",
+            "-n",
+            &format!("armgym-{name}"),
+            "-o",
+            "%i %T %M",
+        ])
         .output()
         .ok()?;
     out.status

@@ -120,7 +120,11 @@ pub fn parse(text: &str, file: &Path) -> Result<SweepSpec> {
         return Err(bad("key `steps`: expected at least 1".into()));
     }
     let dir = file.parent().unwrap_or(Path::new(""));
-    let experiments: Vec<PathBuf> = raw.experiments.iter().map(|e| clean(&dir.join(e))).collect();
+    let experiments: Vec<PathBuf> = raw
+        .experiments
+        .iter()
+        .map(|e| clean(&dir.join(e)))
+        .collect();
     let mut set = Vec::new();
     flatten("", &raw.set, &mut set);
     for (key, _) in &set {
@@ -235,8 +239,14 @@ hidden = [8, 8]
             (OK.replace("seeds = [0, 1]", "seeds = []"), "seeds"),
             (OK.replace("[0.001, 0.01]", "0.001"), "agent.learning_rate"),
             (OK.replace("\"t\"", "\"a b\""), "name"),
-            (OK.replace("name = \"t\"", "name = \"t\"\nthreads = 0"), "threads"),
-            (OK.replace("training = {", "eval_every = 0\ntraining = {"), "set.eval_every"),
+            (
+                OK.replace("name = \"t\"", "name = \"t\"\nthreads = 0"),
+                "threads",
+            ),
+            (
+                OK.replace("training = {", "eval_every = 0\ntraining = {"),
+                "set.eval_every",
+            ),
         ];
         for (text, key) in cases {
             let e = parse(&text, Path::new("sw.toml")).unwrap_err().to_string();

@@ -35,7 +35,10 @@ fn expected() -> BTreeMap<(String, String), f64> {
 }
 
 fn close(a: f64, b: f64, tol: f64, what: &str) {
-    assert!((a - b).abs() <= tol, "{what}: {a} vs reference {b} (tolerance {tol})");
+    assert!(
+        (a - b).abs() <= tol,
+        "{what}: {a} vs reference {b} (tolerance {tol})"
+    );
 }
 
 #[test]
@@ -63,13 +66,32 @@ fn the_stratified_bootstrap_matches_the_enumerated_distribution() {
             let sd = (d.iter().map(|v| (v - m).powi(2)).sum::<f64>() / d.len() as f64).sqrt();
             let what = format!("{case} {name}");
             // Monte Carlo error of the mean: 5 standard errors.
-            close(m, e("mean"), 5.0 * e("std") / (RESAMPLES as f64).sqrt() + 1e-12, &format!("{what} mean"));
-            close(sd, e("std"), 0.03 * e("std") + 1e-12, &format!("{what} std"));
+            close(
+                m,
+                e("mean"),
+                5.0 * e("std") / (RESAMPLES as f64).sqrt() + 1e-12,
+                &format!("{what} mean"),
+            );
+            close(
+                sd,
+                e("std"),
+                0.03 * e("std") + 1e-12,
+                &format!("{what} std"),
+            );
             let mut s = d.clone();
             s.sort_by(f64::total_cmp);
             let spread = e("hi") - e("lo");
-            close(percentile(&s, 2.5), e("lo"), 0.06 * spread + 1e-12, &format!("{what} 2.5 %"));
-            close(percentile(&s, 97.5), e("hi"), 0.06 * spread + 1e-12, &format!("{what} 97.5 %"));
+            let tol = 0.06 * spread + 1e-12;
+            for (q, end) in [(2.5, "lo"), (97.5, "hi")] {
+                // Between the interpolated percentile and the inverted-CDF quantile (they
+                // differ where the distribution has atoms), up to the Monte Carlo tolerance.
+                let (a, b) = (e(end), e(&format!("{end}_cdf")));
+                let got = percentile(&s, q);
+                assert!(
+                    got >= a.min(b) - tol && got <= a.max(b) + tol,
+                    "{what} {q} %: {got} outside [{a}, {b}] ± {tol}"
+                );
+            }
         }
     }
 }
@@ -81,7 +103,10 @@ fn the_report_interval_is_the_bootstrap_interval_of_the_iqm() {
     let est = Estimate::of(&five);
     assert_eq!(est.n, 5);
     close(est.iqm, exp[&("five".into(), "iqm".into())], 1e-12, "iqm");
-    let (lo, hi) = (exp[&("five".into(), "boot_iqm_lo".into())], exp[&("five".into(), "boot_iqm_hi".into())]);
+    let (lo, hi) = (
+        exp[&("five".into(), "boot_iqm_lo".into())],
+        exp[&("five".into(), "boot_iqm_hi".into())],
+    );
     // 2 000 resamples: the ends within a tenth of the exact interval's width.
     close(est.lo, lo, 0.1 * (hi - lo), "lo");
     close(est.hi, hi, 0.1 * (hi - lo), "hi");
@@ -92,6 +117,16 @@ fn the_report_interval_is_the_bootstrap_interval_of_the_iqm() {
     // times over: the enumerated stratified interval is [5.33, 6.67].
     let strata: Vec<Vec<f64>> = samples()["strata"].values().cloned().collect();
     let (l, h) = bootstrap_interval(&strata, mean, 0.95, 20_000, 3);
-    close(l, exp[&("strata".into(), "boot_mean_lo".into())], 0.2, "strata lo");
-    close(h, exp[&("strata".into(), "boot_mean_hi".into())], 0.2, "strata hi");
+    close(
+        l,
+        exp[&("strata".into(), "boot_mean_lo".into())],
+        0.2,
+        "strata lo",
+    );
+    close(
+        h,
+        exp[&("strata".into(), "boot_mean_hi".into())],
+        0.2,
+        "strata hi",
+    );
 }

@@ -29,7 +29,12 @@ fn estimate(f: &Figure) -> String {
     if e.n == 1 {
         format!("{ge}{}", value(f, e.iqm))
     } else {
-        format!("{ge}{} [{}, {}]", value(f, e.iqm), value(f, e.lo), value(f, e.hi))
+        format!(
+            "{ge}{} [{}, {}]",
+            value(f, e.iqm),
+            value(f, e.lo),
+            value(f, e.hi)
+        )
     }
 }
 
@@ -39,7 +44,12 @@ fn cell(g: &GroupReport, table: Table, key: &str) -> String {
         return "–".into();
     };
     match (g.thesis(table, key), g.verdict(table, key)) {
-        (Some(t), Some(v)) => format!("{} · {} · **{}**", estimate(f), thesis_value(f, t), v.word()),
+        (Some(t), Some(v)) => format!(
+            "{} · {} · **{}**",
+            estimate(f),
+            thesis_value(f, t),
+            v.word()
+        ),
         _ => estimate(f),
     }
 }

@@ -36,9 +36,24 @@ const fn m(key: &'static str, label: &'static str, better: Better, decimals: usi
 /// The training metrics, from `summary.json` and `progress.csv`.
 pub const TRAINING: [Metric; 8] = [
     m("first_step", "first step at criterion", Better::Lower, 0),
-    m("fraction_at_criterion", "share of rows at criterion", Better::Higher, 4),
-    m("mean_reward_from_criterion", "mean reward from criterion", Better::Higher, 3),
-    m("mean_length_from_criterion", "mean length from criterion", Better::Lower, 3),
+    m(
+        "fraction_at_criterion",
+        "share of rows at criterion",
+        Better::Higher,
+        4,
+    ),
+    m(
+        "mean_reward_from_criterion",
+        "mean reward from criterion",
+        Better::Higher,
+        3,
+    ),
+    m(
+        "mean_length_from_criterion",
+        "mean length from criterion",
+        Better::Lower,
+        3,
+    ),
     m("max_success", "highest success rate", Better::Higher, 2),
     m("final_success", "final success rate", Better::Higher, 2),
     m("wall_s", "wall time [s]", Better::Lower, 0),
@@ -51,7 +66,12 @@ pub const PREDICTION: [Metric; 4] = [
     m("success", "success rate", Better::Higher, 2),
     m("reward", "mean reward", Better::Higher, 3),
     m("length", "mean episode length", Better::Lower, 2),
-    m("position_error", "mean abs. position error [m]", Better::Lower, 4),
+    m(
+        "position_error",
+        "mean abs. position error [m]",
+        Better::Lower,
+        4,
+    ),
 ];
 
 /// The prediction file's JSON key of a prediction metric.

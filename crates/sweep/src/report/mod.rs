@@ -184,8 +184,11 @@ pub fn figures(group: &Group) -> Vec<Figure> {
     metric_keys()
         .into_iter()
         .filter_map(|(key, metric)| {
-            let vals: Vec<&runs::Value> =
-                group.runs.iter().filter_map(|r| r.values.get(&key)).collect();
+            let vals: Vec<&runs::Value> = group
+                .runs
+                .iter()
+                .filter_map(|r| r.values.get(&key))
+                .collect();
             if vals.is_empty() {
                 return None;
             }

@@ -74,8 +74,14 @@ pub fn curves_svg(group: &Group, path: &Path) -> Result<()> {
 fn table_metrics(table: Table) -> Vec<(&'static str, &'static str)> {
     if table.is_prediction() {
         vec![
-            ("predict.position_error", "position error [m], trained actor"),
-            ("predict_target.position_error", "position error [m], target actor"),
+            (
+                "predict.position_error",
+                "position error [m], trained actor",
+            ),
+            (
+                "predict_target.position_error",
+                "position error [m], target actor",
+            ),
             ("predict.reward", "mean reward, trained actor"),
             ("predict.length", "episode length, trained actor"),
         ]
@@ -107,17 +113,24 @@ pub fn table_svg(report: &Report, table: Table, path: &Path) -> Result<()> {
             if let Some(f) = g.figure(key) {
                 let e = f.estimate;
                 p.series.push(Series::new(
-                    format!("{}: {} ({})", i + 1, row_label(table, &g.group.row), g.group.name),
+                    format!(
+                        "{}: {} ({})",
+                        i + 1,
+                        row_label(table, &g.group.row),
+                        g.group.name
+                    ),
                     vec![(e.lo, y), (e.hi, y)],
                     color,
                     Mark::Line,
                 ));
-                p.series.push(Series::new("", vec![(e.iqm, y)], color, Mark::Dots));
+                p.series
+                    .push(Series::new("", vec![(e.iqm, y)], color, Mark::Dots));
             }
             if let Some(t) = g.thesis(table, key) {
                 let label = if thesis_labelled { "" } else { "thesis" };
                 thesis_labelled = true;
-                p.series.push(Series::new(label, vec![(t, y)], plot::RED, Mark::Cross));
+                p.series
+                    .push(Series::new(label, vec![(t, y)], plot::RED, Mark::Cross));
             }
         }
         p.y_at_least = Some((-(rows.len() as f64), 1.0));

@@ -100,8 +100,10 @@ fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
     subs.sort();
     for s in subs {
         let name = s.file_name().and_then(|n| n.to_str()).unwrap_or("");
-        if matches!(name, "checkpoints" | "policy" | "tensorboard" | "predict" | "slurm")
-            || name.starts_with('.')
+        if matches!(
+            name,
+            "checkpoints" | "policy" | "tensorboard" | "predict" | "slurm"
+        ) || name.starts_with('.')
         {
             continue;
         }
@@ -118,7 +120,10 @@ pub fn group_name(dir: &Path) -> String {
         .map(|c| c.as_os_str().to_string_lossy().into_owned())
         .collect();
     let n = parts.len();
-    let is_seed = |s: &str| s.strip_prefix("seed").is_some_and(|d| !d.is_empty() && d.chars().all(|c| c.is_ascii_digit()));
+    let is_seed = |s: &str| {
+        s.strip_prefix("seed")
+            .is_some_and(|d| !d.is_empty() && d.chars().all(|c| c.is_ascii_digit()))
+    };
     if n >= 3 && is_seed(&parts[n - 1]) {
         return format!("{}/{}", parts[n - 3], parts[n - 2]);
     }
@@ -201,15 +206,30 @@ pub fn read_run(dir: &Path) -> Result<std::result::Result<RunRecord, String>> {
         Some(s) => put("first_step", Some(s as f64), false),
         None => put("first_step", Some(summary.total_timesteps as f64), true),
     }
-    put("fraction_at_criterion", Some(summary.fraction_at_criterion), false);
-    put("mean_reward_from_criterion", summary.mean_reward_from_criterion, false);
-    put("mean_length_from_criterion", summary.mean_length_from_criterion, false);
+    put(
+        "fraction_at_criterion",
+        Some(summary.fraction_at_criterion),
+        false,
+    );
+    put(
+        "mean_reward_from_criterion",
+        summary.mean_reward_from_criterion,
+        false,
+    );
+    put(
+        "mean_length_from_criterion",
+        summary.mean_length_from_criterion,
+        false,
+    );
     let max_success = curve.iter().map(|p| p.success).fold(f64::NAN, f64::max);
     put("max_success", Some(max_success), false);
     put("final_success", summary.final_success_rate, false);
     put("wall_s", Some(summary.elapsed_s), false);
     put("steps_per_s", Some(summary.steps_per_s), false);
-    for (prefix, p) in [("predict", Some(&online)), ("predict_target", target.as_ref())] {
+    for (prefix, p) in [
+        ("predict", Some(&online)),
+        ("predict_target", target.as_ref()),
+    ] {
         let Some(p) = p else { continue };
         for m in PREDICTION {
             put(
@@ -275,4 +295,39 @@ pub fn read_curve(path: &Path) -> Vec<CurvePoint> {
             })
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn groups_are_named_by_experiment_and_variant_or_by_folder() {
+        assert_eq!(
+            group_name(Path::new("results/sweeps/x/ur3_e1_td3/default/seed4")),
+            "ur3_e1_td3/default"
+        );
+        assert_eq!(group_name(Path::new("results/ur3-td3-e1")), "ur3-td3-e1");
+        assert_eq!(group_name(Path::new("a/b/seedling")), "seedling");
+    }
+
+    #[test]
+    fn curves_skip_incomplete_rows_and_find_columns_by_name() {
+        let dir = std::env::temp_dir().join(format!("armgym-curve-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("progress.csv");
+        std::fs::write(
+            &p,
+            "time/total_timesteps,rollout/ep_len_mean,rollout/ep_rew_mean,rollout/success_rate\n\
+             10,5,-1,0.5\n20,4,-0.5,0.75\n30,4",
+        )
+        .unwrap();
+        let c = read_curve(&p);
+        assert_eq!(c.len(), 2);
+        assert_eq!(c[1].step, 20.0);
+        assert_eq!(c[1].success, 0.75);
+        assert_eq!(c[1].reward, -0.5);
+        assert_eq!(c[1].length, 4.0);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

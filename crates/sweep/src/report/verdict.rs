@@ -59,17 +59,44 @@ mod tests {
 
     #[test]
     fn verdicts_follow_the_direction_and_the_interval() {
-        assert_eq!(verdict(0.97, 0.99, 0.96, Better::Higher, false), Verdict::Beats);
-        assert_eq!(verdict(0.95, 0.99, 0.96, Better::Higher, false), Verdict::Within);
-        assert_eq!(verdict(0.90, 0.95, 0.96, Better::Higher, false), Verdict::Misses);
-        assert_eq!(verdict(0.001, 0.002, 0.0024, Better::Lower, false), Verdict::Beats);
-        assert_eq!(verdict(0.003, 0.004, 0.0024, Better::Lower, false), Verdict::Misses);
+        assert_eq!(
+            verdict(0.97, 0.99, 0.96, Better::Higher, false),
+            Verdict::Beats
+        );
+        assert_eq!(
+            verdict(0.95, 0.99, 0.96, Better::Higher, false),
+            Verdict::Within
+        );
+        assert_eq!(
+            verdict(0.90, 0.95, 0.96, Better::Higher, false),
+            Verdict::Misses
+        );
+        assert_eq!(
+            verdict(0.001, 0.002, 0.0024, Better::Lower, false),
+            Verdict::Beats
+        );
+        assert_eq!(
+            verdict(0.003, 0.004, 0.0024, Better::Lower, false),
+            Verdict::Misses
+        );
         // An interval that touches the figure holds it.
-        assert_eq!(verdict(0.96, 0.99, 0.96, Better::Higher, false), Verdict::Within);
-        assert_eq!(verdict(1.0, 1.0, 1.0, Better::Higher, false), Verdict::Within);
+        assert_eq!(
+            verdict(0.96, 0.99, 0.96, Better::Higher, false),
+            Verdict::Within
+        );
+        assert_eq!(
+            verdict(1.0, 1.0, 1.0, Better::Higher, false),
+            Verdict::Within
+        );
         // Censored first steps: a lower bound below the figure decides nothing …
-        assert_eq!(verdict(5000.0, 8000.0, 9395.0, Better::Lower, true), Verdict::Undecided);
+        assert_eq!(
+            verdict(5000.0, 8000.0, 9395.0, Better::Lower, true),
+            Verdict::Undecided
+        );
         // … one above it is a miss.
-        assert_eq!(verdict(10000.0, 20000.0, 9395.0, Better::Lower, true), Verdict::Misses);
+        assert_eq!(
+            verdict(10000.0, 20000.0, 9395.0, Better::Lower, true),
+            Verdict::Misses
+        );
     }
 }
