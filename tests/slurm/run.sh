@@ -110,9 +110,11 @@ echo "$status" | tail -3
 
 # 4. Same runs, same numbers.
 fail=0
-for d in "$WORK"/local/*/*/seed*; do
+for d in "$WORK"/local/*/*/seed*/; do
+  d=${d%/}
   rel=${d#"$WORK/local/"}
   s="$WORK/slurm/$rel"
+  [ -f "$s/summary.json" ] || { echo "MISSING on Slurm: $rel" >&2; fail=1; continue; }
   if ! diff <(cut -d, -f1,2,5- "$d/progress.csv") <(cut -d, -f1,2,5- "$s/progress.csv") >/dev/null; then
     echo "DIFFERENT progress.csv: $rel" >&2; fail=1
   fi

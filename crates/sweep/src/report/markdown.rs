@@ -45,10 +45,11 @@ fn cell(g: &GroupReport, table: Table, key: &str) -> String {
     };
     match (g.thesis(table, key), g.verdict(table, key)) {
         (Some(t), Some(v)) => format!(
-            "{} · {} · **{}**",
+            "{} · {} · **{}**{}",
             estimate(f),
             thesis_value(f, t),
-            v.word()
+            v.word(),
+            if f.estimate.n == 1 { " (1 seed)" } else { "" }
         ),
         _ => estimate(f),
     }
