@@ -45,6 +45,11 @@ fn smoke_file(dir: &Path, out: &Path, edit: &dyn Fn(String) -> String) -> PathBu
     file
 }
 
+/// A condition on a run directory.
+type Condition = dyn Fn(&Path) -> bool;
+/// An edit of a sweep file's text.
+type Edit = dyn Fn(String) -> String;
+
 fn armgym() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_armgym"));
     c.current_dir(root());
@@ -188,7 +193,7 @@ fn a_sweep_killed_at_several_moments_completes_each_run_once_as_the_uninterrupte
     let file_cut = smoke_file(&b, &cut, &|t| t);
     // Kill points: at once (children starting), after a first checkpoint, after a first run
     // has trained (between training and its prediction test), after a first run is done.
-    let moments: [(&str, &dyn Fn(&Path) -> bool); 4] = [
+    let moments: [(&str, &Condition); 4] = [
         ("start", &|_| true),
         ("checkpoint", &|d| has_checkpoint(d)),
         ("trained", &|d| d.join("summary.json").is_file()),
@@ -430,7 +435,7 @@ fn damaged_run_directories_are_resumed_or_restarted_and_never_reported() {
 fn bad_sweep_files_exit_2_naming_the_file_and_the_key() {
     let b = base("bad");
     let out = b.join("out");
-    let cases: [(&str, &dyn Fn(String) -> String, &str); 6] = [
+    let cases: [(&str, &Edit, &str); 6] = [
         ("unknown key", &|t| t.replace("seeds =", "seedz ="), "seedz"),
         (
             "unknown override",

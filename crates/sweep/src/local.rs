@@ -383,3 +383,20 @@ pub fn run_local(runs: &[Run], opts: &LocalOptions) -> Result<Outcome> {
     out.wall_s = start.elapsed().as_secs_f64();
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn workers_times_threads_never_exceed_the_cores() {
+        assert_eq!(worker_budget(Some(2), 1, 2).0, 2);
+        let (w, note) = worker_budget(Some(4), 1, 2);
+        assert_eq!(w, 2);
+        assert!(note.unwrap().contains("exceed the 2 cores"));
+        assert_eq!(worker_budget(Some(2), 2, 2).0, 1);
+        assert_eq!(worker_budget(None, 2, 8).0, 4);
+        // A run wanting more threads than there are cores still runs, alone.
+        assert_eq!(worker_budget(None, 4, 2).0, 1);
+    }
+}

@@ -44,7 +44,7 @@ pub fn band(curves: &[&[CurvePoint]], f: fn(&CurvePoint) -> f64) -> Band {
             continue;
         }
         let (lo, hi) = bootstrap_interval(
-            &[xs.clone()],
+            std::slice::from_ref(&xs),
             median,
             0.95,
             BOOTSTRAP_RESAMPLES,

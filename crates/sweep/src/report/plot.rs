@@ -28,13 +28,16 @@ fn draw_err(path: &Path, e: impl std::fmt::Display) -> SweepError {
     SweepError::Backend(format!("{}: cannot draw: {e}", path.display()))
 }
 
+/// A quantity of a logged row.
+type Quantity = fn(&CurvePoint) -> f64;
+
 /// `curves/<group>.svg`: success rate, mean reward and mean length against the time step.
 ///
 /// # Errors
 /// The file cannot be drawn or written.
 pub fn curves_svg(group: &Group, path: &Path) -> Result<()> {
     let runs: Vec<&[CurvePoint]> = group.runs.iter().map(|r| r.curve.as_slice()).collect();
-    let quantities: [(&str, &str, fn(&CurvePoint) -> f64); 3] = [
+    let quantities: [(&str, &str, Quantity); 3] = [
         ("success rate", "success rate", |p| p.success),
         ("mean episode reward", "reward", |p| p.reward),
         ("mean episode length", "steps", |p| p.length),
@@ -45,9 +48,8 @@ pub fn curves_svg(group: &Group, path: &Path) -> Result<()> {
         if title == "success rate" {
             p.y_at_least = Some((0.0, 1.0));
         }
-        for (r, c) in group.runs.iter().zip(&runs) {
+        for c in &runs {
             let pts = c.iter().map(|q| (q.step, f(q))).collect();
-            let _ = r;
             p.series.push(Series::new("", pts, plot::GREY, Mark::Line));
         }
         let b = band(&runs, f);
