@@ -377,7 +377,8 @@ pub fn run_local(runs: &[Run], opts: &LocalOptions) -> Result<Outcome> {
                 pending.len()
             ));
         }
-        std::thread::sleep(Duration::from_millis(50));
+        // Short: a finished child's successor starts within 10 ms (try_wait costs a syscall).
+        std::thread::sleep(Duration::from_millis(10));
     }
     overall.finish_and_clear();
     out.wall_s = start.elapsed().as_secs_f64();
