@@ -12,7 +12,6 @@ use armgym_rl::run;
 use armgym_rl::schema::apply_override;
 use armgym_rl::{TimeBreakdown, TrainSummary};
 
-use crate::files::write_atomic;
 use crate::train_cmd::{input, read_experiment, run_error};
 
 /// Arguments of `armgym bench train`.
@@ -29,9 +28,10 @@ pub struct BenchTrainArgs {
     /// Extra overrides, as for `armgym train`.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
-    /// Where to write the Markdown report.
-    #[arg(long, default_value = "results/bench/train.md")]
-    pub out: PathBuf,
+    /// Also write the Markdown report to this file (directories are created), e.g.
+    /// results/bench/train.md; without it the report only goes to stdout, after the JSON.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 /// Runs the benchmark and writes the report.
@@ -75,12 +75,13 @@ pub fn run(args: &BenchTrainArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     });
     writeln!(out, "{}", serde_json::to_string_pretty(&json)?)?;
     let report = report(args, &file, &resolved, &summary, &times, threads);
-    if let Some(parent) = args.out.parent() {
-        std::fs::create_dir_all(parent)?;
-    }
-    write_atomic(&args.out, report.as_bytes())?;
-    eprintln!("armgym bench train: wrote {}", args.out.display());
-    Ok(())
+    crate::bench_out::emit(
+        "train",
+        Ok(report),
+        args.out.is_none(),
+        out,
+        args.out.as_deref(),
+    )
 }
 
 fn summary_algorithm(resolved: &run::Resolved) -> String {
@@ -96,13 +97,7 @@ fn summary_algorithm(resolved: &run::Resolved) -> String {
 /// The 1-, 5- and 15-minute load averages, if readable: a figure taken on a busy machine says
 /// so.
 fn load_average() -> Option<String> {
-    let text = std::fs::read_to_string("/proc/loadavg").ok()?;
-    Some(
-        text.split_whitespace()
-            .take(3)
-            .collect::<Vec<_>>()
-            .join(" "),
-    )
+    armgym_bench::load_average().map(|l| l.join(" "))
 }
 
 fn report(
