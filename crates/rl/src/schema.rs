@@ -9,6 +9,8 @@
 //! gamma = 0.95               # any key of Td3Config / DdpgConfig / SacConfig
 //! learning_rate_schedule = "constant"   # or "linear": down to 0 at the last step
 //! her = { n_sampled_goal = 4, goal_selection_strategy = "future" }   # optional
+//! # her.relabel_terminated = true: relabelled transitions that reach their new goal are terminal
+//! # (the environment's rule); default false, SB3 2.2.1's stored flag
 //! [training]
 //! total_timesteps = 100000
 //! n_envs = 1

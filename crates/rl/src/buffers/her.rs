@@ -6,7 +6,8 @@
 //! of finished episodes. A new goal is the achieved goal after step *j* of the same episode of
 //! the same environment, *j* chosen by the strategy ([`GoalSelection`]); the reward is then
 //! recomputed with the environment's batch `compute_reward(next achieved goal, new goal)`.
-//! `terminated` is kept as stored (as SB3 does).
+//! `terminated` is kept as stored (as SB3 does), unless [`HerConfig::relabel_terminated`] asks
+//! for the environment's own rule on the new goal ([`HerSampler::relabel_terminated`]).
 
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -37,6 +38,13 @@ pub struct HerConfig {
     pub n_sampled_goal: usize,
     /// Where new goals come from. Default `future` (SB3 default and the published runs).
     pub goal_selection_strategy: GoalSelection,
+    /// Recompute `terminated` of relabelled transitions from their new goal with the
+    /// environment's own rule ([`crate::vec_env::VecEnv::compute_terminated`]: for the reach
+    /// tasks, success ends the episode), instead of keeping the stored flag. Default `false`:
+    /// SB3 2.2.1's `HerReplayBuffer` keeps the stored flag, so a relabelled transition that
+    /// reaches its new goal still bootstraps from the state after it, although the episode
+    /// would have ended there.
+    pub relabel_terminated: bool,
 }
 
 impl Default for HerConfig {
@@ -44,6 +52,7 @@ impl Default for HerConfig {
         Self {
             n_sampled_goal: 4,
             goal_selection_strategy: GoalSelection::Future,
+            relabel_terminated: false,
         }
     }
 }
@@ -68,6 +77,8 @@ pub struct HerSampler {
     goals: Vec<f32>,
     rewards: Vec<f32>,
     valid_rows: Vec<usize>,
+    relabelled: Vec<usize>,
+    terminal: Vec<bool>,
 }
 
 impl HerSampler {
@@ -142,6 +153,47 @@ impl HerSampler {
             out.rewards[n_real..].copy_from_slice(&self.rewards);
         }
         Ok(())
+    }
+
+    /// Recomputes `terminated` of the relabelled transitions of `out` (as [`HerSampler::sample`]
+    /// left them: those with a `goal_source`) from their new goals:
+    /// `compute_terminated(next achieved goal, new desired goal, flags)`, the environment's
+    /// [`crate::vec_env::VecEnv::compute_terminated`]. Transitions used as stored keep their
+    /// flag, and so does every one when `compute_terminated` returns `false` (no
+    /// goal-dependent termination). Returns how many relabelled transitions are now terminal.
+    pub fn relabel_terminated<G>(
+        &mut self,
+        buffer: &ReplayBuffer,
+        out: &mut Batch,
+        compute_terminated: G,
+    ) -> usize
+    where
+        G: Fn(&[f32], &[f32], &mut [bool]) -> bool,
+    {
+        let g = buffer.spec().goal_dim;
+        self.achieved.clear();
+        self.goals.clear();
+        self.relabelled.clear();
+        for b in 0..out.len {
+            if let Some(source) = out.goal_source[b] {
+                self.relabelled.push(b);
+                self.achieved
+                    .extend_from_slice(buffer.next_achieved_goal(out.indices[b]));
+                self.goals
+                    .extend_from_slice(buffer.next_achieved_goal(source));
+            }
+        }
+        let n = self.relabelled.len();
+        self.terminal.clear();
+        self.terminal.resize(n, false);
+        debug_assert_eq!(self.goals.len(), n * g);
+        if !compute_terminated(&self.achieved, &self.goals, &mut self.terminal) {
+            return 0;
+        }
+        for (&b, &t) in self.relabelled.iter().zip(&self.terminal) {
+            out.terminated[b] = if t { 1.0 } else { 0.0 };
+        }
+        self.terminal.iter().filter(|&&t| t).count()
     }
 
     /// A row drawn uniformly among the rows of finished episodes.
@@ -243,6 +295,7 @@ mod tests {
         let mut sampler = HerSampler::new(HerConfig {
             n_sampled_goal: 4,
             goal_selection_strategy: strategy,
+            ..HerConfig::default()
         });
         let mut batch = Batch::default();
         sampler

@@ -232,6 +232,14 @@ pub trait GoalVecEnv {
     /// `step` returns for the same goals: hindsight relabelling relies on it.
     fn compute_reward(&self, achieved: &[f32], desired: &[f32], out: &mut [f32]);
 
+    /// Whether reaching `achieved` when `desired` was asked for ends the episode (`terminated`),
+    /// for a batch of rows laid out as in [`VecEnv::compute_reward`], into `out`. Returns
+    /// `false` (the default) when the environment has no goal-dependent termination: hindsight
+    /// relabelling then keeps each transition's stored flag (SB3 2.2.1's only behaviour).
+    fn compute_terminated(&self, _achieved: &[f32], _desired: &[f32], _out: &mut [bool]) -> bool {
+        false
+    }
+
     /// Every copy's complete state as data, for a checkpoint that continues the running
     /// episodes exactly; `None` (the default) when this environment cannot be saved, and a
     /// resumed run then starts new episodes from a reseeded batch.

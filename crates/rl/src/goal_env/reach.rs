@@ -121,6 +121,22 @@ impl GoalVecEnv for ReachVecEnv {
             .expect("compute_reward: rows of 3 values, one reward each");
     }
 
+    fn compute_terminated(&self, achieved: &[f32], desired: &[f32], out: &mut [bool]) -> bool {
+        // The step's own rule (env.rs `EnvState::step`): terminated = terminate_on_success and
+        // distance strictly below the success distance.
+        if !self.spec.config().terminate_on_success {
+            return false;
+        }
+        for ((a, d), t) in achieved
+            .chunks_exact(GOAL_LEN)
+            .zip(desired.chunks_exact(GOAL_LEN))
+            .zip(out.iter_mut())
+        {
+            *t = self.spec.is_success(a, d);
+        }
+        true
+    }
+
     fn save_state(&self) -> Option<serde_json::Value> {
         serde_json::to_value(self.inner.snapshot()).ok()
     }

@@ -417,6 +417,14 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
                 Err(RlError::EmptyBuffer(_)) => return Ok(()),
                 Err(e) => return Err(e.into()),
             }
+            // Opt-in (issue 19): relabelled transitions that reach their new goal are terminal.
+            if let Some(her) = self.her.as_mut().filter(|h| h.config().relabel_terminated) {
+                let env = &*self.env;
+                her.relabel_terminated(&self.replay, batch, |a, d, t| {
+                    env.compute_terminated(a, d, t)
+                });
+                self.times.sample_s += clock.lap();
+            }
             let losses = self
                 .agent
                 .update(batch)
