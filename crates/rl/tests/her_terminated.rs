@@ -107,11 +107,11 @@ fn a_relabelled_transition_is_terminal_exactly_when_it_reaches_its_new_goal() {
             let stored: Vec<f32> = batch.terminated.clone();
             let n = sampler.relabel_terminated(&buffer, &mut batch, reached);
             let (mut own, mut other) = (0, 0);
-            for b in 0..batch.len {
+            for (b, &was) in stored.iter().enumerate() {
                 let row = batch.indices[b];
                 match batch.goal_source[b] {
                     // As stored: terminal only at the episode's last step.
-                    None => assert_eq!(batch.terminated[b], stored[b]),
+                    None => assert_eq!(batch.terminated[b], was),
                     Some(source) => {
                         // Hand-worked: goals are one apart, so the new goal is reached only
                         // when it is the transition's own next achieved goal; the reward says
