@@ -1,9 +1,10 @@
-//! `armgym eval RUN_DIR [--targets 100] [--seed S] [--deterministic] [--actor target]`: the
+//! `armgym eval RUN_DIR [--targets 100] [--seed S] [--deterministic] [--actor auto|online|target]`: the
 //! thesis's prediction test (THESIS_CODE.md §2.3) on a trained run's newest checkpoint:
 //! `targets` fresh targets, one episode each, acting as the thesis's scripts did (SB3's
 //! `predict` default: SAC samples from its policy, DDPG and TD3 act deterministically;
-//! `--deterministic` makes SAC give its mean action too; `--actor target` lets DDPG's or TD3's
-//! Polyak-averaged target actor act instead of the trained one); success rate = successes /
+//! `--deterministic` makes SAC give its mean action too; by default (`--actor auto`) DDPG's and
+//! TD3's Polyak-averaged target actor acts, SAC's only actor for SAC; `--actor online` makes the
+//! trained actor act, as the thesis did; the JSON's `"actor"` says which acted); success rate = successes /
 //! targets; mean reward, episode length and absolute position error summed over the
 //! *successful* episodes and divided by the number of targets (the thesis's way), and also
 //! divided by the number of successes (`*_per_success`). The same figures of a straight-line
@@ -34,9 +35,9 @@ pub struct EvalArgs {
     /// `predict` and the thesis's prediction scripts: SAC samples.
     #[arg(long)]
     pub deterministic: bool,
-    /// Which actor acts: `online` (the trained actor, as the thesis) or `target` (DDPG/TD3's
-    /// Polyak-averaged target actor).
-    #[arg(long, value_enum, default_value_t = ActorArg::Online)]
+    /// Which actor acts: `auto` (the run's policy: DDPG/TD3's Polyak-averaged target actor,
+    /// SAC's only actor), `online` (the trained actor, as the thesis) or `target`.
+    #[arg(long, value_enum, default_value_t = ActorArg::Auto)]
     pub actor: ActorArg,
 }
 
@@ -45,7 +46,7 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     if args.targets == 0 {
         return Err(crate::error::InputError("--targets must be at least 1".into()).into());
     }
-    let (resolved, mut agent) = crate::train_cmd::load(&args.run_dir, args.actor)?;
+    let (resolved, mut agent, acting) = crate::train_cmd::load(&args.run_dir, args.actor)?;
     armgym_rl::run::set_threads(resolved.run.training.threads);
     let spec = armgym_rl::run::env_spec(&resolved).map_err(crate::error::InputError)?;
     let mut env = ReachVecEnv::new(spec.clone(), args.targets, args.seed);
@@ -68,7 +69,7 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         "targets": args.targets,
         "seed": args.seed,
         "actions": if args.deterministic { "deterministic" } else { "predict" },
-        "actor": armgym_rl::ActorWeights::from(args.actor).name(),
+        "actor": acting.name(),
     });
     policy.write_into(&mut json);
     let mut line_json = serde_json::json!({});
@@ -78,7 +79,7 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let name = format!(
         "{}{}",
         agent.name(),
-        if args.actor == ActorArg::Target {
+        if acting == armgym_rl::ActorWeights::Target {
             " (target actor)"
         } else {
             ""

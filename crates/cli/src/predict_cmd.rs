@@ -1,5 +1,5 @@
 //! `armgym predict RUN_DIR [--target x,y,z|random] [--out DIR] [--seed S] [--deterministic]
-//! [--actor target]`: one episode of a trained run's policy towards one target, the
+//! [--actor auto|online|target]`: one episode of a trained run's policy towards one target, the
 //! end-effector path, and its smoothing by a cubic B-spline as in the thesis's static-target
 //! test (THESIS_CODE.md §2.4, §7.5).
 //!
@@ -8,7 +8,8 @@
 //!   thesis's scripts did, through SB3's `predict` with its default `deterministic=False`
 //!   ([`armgym_rl::Agent::act_predict`]: a SAC policy samples, without exploration noise), or
 //!   with `--deterministic` the policy's mean action. DDPG and TD3 are deterministic either
-//!   way; `--actor target` makes their target actor act, as in `armgym eval`.
+//!   way; by default (`--actor auto`, as in `armgym eval`) their Polyak-averaged target actor
+//!   acts, SAC's only actor for SAC; `--actor online` makes the trained actor act (the thesis).
 //! * Target: `--target x,y,z` (m); `--target random`, the first target of
 //!   `armgym eval --seed S` (environment 0 of a batch seeded with S); without it, the thesis's
 //!   static target, Target-box centre + (size_x/4, −size_y/4, 0). A target outside the task's
@@ -62,9 +63,9 @@ pub struct PredictArgs {
     /// (SAC samples its policy); DDPG and TD3 are deterministic either way.
     #[arg(long)]
     pub deterministic: bool,
-    /// Which actor acts: `online` (the trained actor, as the thesis) or `target` (DDPG/TD3's
-    /// Polyak-averaged target actor).
-    #[arg(long, value_enum, default_value_t = crate::train_cmd::ActorArg::Online)]
+    /// Which actor acts: `auto` (the run's policy: DDPG/TD3's Polyak-averaged target actor,
+    /// SAC's only actor), `online` (the trained actor, as the thesis) or `target`.
+    #[arg(long, value_enum, default_value_t = crate::train_cmd::ActorArg::Auto)]
     pub actor: crate::train_cmd::ActorArg,
 }
 
@@ -195,7 +196,7 @@ pub fn run(args: &PredictArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         ))
         .into());
     }
-    let (resolved, mut agent) = crate::train_cmd::load(&args.run_dir, args.actor)?;
+    let (resolved, mut agent, acting) = crate::train_cmd::load(&args.run_dir, args.actor)?;
     armgym_rl::run::set_threads(resolved.run.training.threads);
     let spec = armgym_rl::run::env_spec(&resolved).map_err(InputError)?;
     if agent.obs_dim() != OBS_LEN {
@@ -279,7 +280,7 @@ pub fn run(args: &PredictArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let json = serde_json::json!({
         "run_dir": args.run_dir.display().to_string(),
         "algorithm": agent.name(),
-        "actor": armgym_rl::ActorWeights::from(args.actor).name(),
+        "actor": acting.name(),
         "robot": spec.robot().name(),
         "task": task.name,
         "actions": if args.deterministic { "deterministic" } else { "predict" },

@@ -130,32 +130,63 @@ pub fn run(args: &TrainArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         }
     }
     writeln!(out, "{}", serde_json::to_string_pretty(&json)?)?;
+    if let Some(actor) = &summary.policy_actor {
+        eprintln!(
+            "armgym train: the run's policy is its {actor} actor ({}/policy; `armgym eval` and \
+             `armgym predict` act with it by default, `--actor online|target` chooses)",
+            run_dir.display()
+        );
+    }
     Ok(())
 }
 
 /// `--actor`: which of a trained agent's actors acts.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum ActorArg {
-    /// The trained actor, as SB3's `predict` and the thesis's prediction tests.
+    /// The actor the run delivers: DDPG's/TD3's target actor, SAC's only (online) actor; a
+    /// DDPG/TD3 policy folder from before target actors were kept acts with its trained actor.
     #[default]
+    Auto,
+    /// The trained actor, as SB3's `predict` and the thesis's prediction tests.
     Online,
     /// DDPG/TD3's target actor: the Polyak average of the trained actor's recent weights.
     Target,
 }
 
-impl From<ActorArg> for armgym_rl::ActorWeights {
-    fn from(a: ActorArg) -> Self {
-        match a {
-            ActorArg::Online => armgym_rl::ActorWeights::Online,
-            ActorArg::Target => armgym_rl::ActorWeights::Target,
+impl ActorArg {
+    /// The actor asked for; `None` for [`ActorArg::Auto`] (the run's delivered actor).
+    pub fn weights(self) -> Option<armgym_rl::ActorWeights> {
+        match self {
+            ActorArg::Auto => None,
+            ActorArg::Online => Some(armgym_rl::ActorWeights::Online),
+            ActorArg::Target => Some(armgym_rl::ActorWeights::Target),
         }
     }
 }
 
-/// Reads `RUN_DIR` for the other commands, with the chosen actor acting.
+/// Reads `RUN_DIR` for the other commands, with the chosen actor acting; returns which actor
+/// acts (`--actor auto` resolved per algorithm, said on stderr).
 pub fn load(
     run_dir: &Path,
     actor: ActorArg,
-) -> anyhow::Result<(run::Resolved, Box<dyn armgym_rl::OffPolicyAlgorithm>)> {
-    run::load_run(run_dir, actor.into()).map_err(run_error)
+) -> anyhow::Result<(
+    run::Resolved,
+    Box<dyn armgym_rl::OffPolicyAlgorithm>,
+    armgym_rl::ActorWeights,
+)> {
+    let (resolved, agent, acting) =
+        run::load_policy_run(run_dir, actor.weights()).map_err(run_error)?;
+    if actor == ActorArg::Auto {
+        let why = match (acting, agent.has_target_actor()) {
+            (armgym_rl::ActorWeights::Target, _) => "its Polyak-averaged target actor",
+            (_, true) => "its trained actor: the policy folder has no actor_target.bpk",
+            (_, false) => "its only actor",
+        };
+        eprintln!(
+            "armgym: {} acts with the {} actor ({why}; --actor online|target chooses)",
+            agent.name(),
+            acting.name()
+        );
+    }
+    Ok((resolved, agent, acting))
 }

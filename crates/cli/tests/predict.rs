@@ -89,9 +89,12 @@ fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
 
 #[test]
 fn predict_static_target_json_files_and_the_thesis_fit() {
-    let (run, _) = run_dir();
+    let (run, summary) = run_dir();
+    // TD3 delivers its target actor, and predict acts with it by default.
+    assert_eq!(summary["policy_actor"], "target", "{summary}");
     let run_s = run.display().to_string();
     let j = stdout_json(&armgym(&["predict", &run_s]));
+    assert_eq!(j["actor"], "target");
 
     // The thesis's static target for UR3 E1 (THESIS_CODE §2.4).
     let target = point(&j["target"]);
@@ -377,7 +380,8 @@ fn committed_runs_pass_the_prediction_test() {
     // actor, the thesis's figure [m])
     for (run, bound, target_bound, thesis) in COMMITTED_RUNS {
         let dir = root().join(run);
-        let j = eval_json(run, &dir, &[]);
+        let j = eval_json(run, &dir, &["--actor", "online"]);
+        assert_eq!(j["actor"], "online", "{run}");
         assert_eq!(j["targets"], 100, "{run}");
         assert_eq!(j["actions"], "predict", "{run}");
         assert_eq!(j["success_rate"], 1.0, "{run}: {j}");
@@ -399,8 +403,10 @@ fn committed_runs_pass_the_prediction_test() {
              (thesis {thesis})"
         );
         assert_ne!(ape_t, ape, "{run}: the two actors act alike");
+        // Without `--actor`, the run's delivered policy: DDPG's/TD3's target actor, bit for bit.
+        assert_eq!(eval_json(run, &dir, &[]), jt, "{run}");
         // DDPG and TD3 act deterministically either way: `--deterministic` changes nothing.
-        let jd = eval_json(run, &dir, &["--deterministic"]);
+        let jd = eval_json(run, &dir, &["--actor", "online", "--deterministic"]);
         assert_eq!(jd["actions"], "deterministic", "{run}");
         for key in [
             "success_rate",
@@ -417,16 +423,19 @@ fn committed_runs_pass_the_prediction_test() {
             args.extend_from_slice(extra);
             stdout_json(&armgym(&args))
         };
-        let p = predict(&[]);
+        let p = predict(&["--actor", "online"]);
         assert_eq!(p["success"], true, "{run}: {p}");
         assert_eq!(p["actions"], "predict", "{run}");
+        assert_eq!(p["actor"], "online", "{run}");
         // The same path with `--deterministic` (DDPG, TD3).
-        let pd = predict(&["--deterministic"]);
+        let pd = predict(&["--actor", "online", "--deterministic"]);
         assert_eq!(pd["actions"], "deterministic", "{run}");
         assert_eq!(p["path"], pd["path"], "{run}");
         let pt = predict(&["--actor", "target"]);
         assert_eq!(pt["success"], true, "{run}: {pt}");
         assert_eq!(pt["actor"], "target", "{run}");
+        // Without `--actor`: the target actor's episode.
+        assert_eq!(predict(&[]), pt, "{run}");
     }
 }
 
@@ -472,7 +481,10 @@ fn other_robot_runs_pass_the_prediction_test() {
 /// actor's mean absolute position error at most `bound`, the target actor's at most
 /// `target_bound`.
 fn check_run(run: &str, least: f64, bound: f64, target_bound: f64, thesis: f64) {
-    for (extra, bound) in [(&[][..], bound), (&["--actor", "target"][..], target_bound)] {
+    for (extra, bound) in [
+        (&["--actor", "online"][..], bound),
+        (&["--actor", "target"][..], target_bound),
+    ] {
         let j = eval_json(run, &root().join(run), extra);
         let success = j["success_rate"].as_f64().expect("success rate");
         assert!(success >= least, "{run} {extra:?}: {j}");
@@ -543,7 +555,8 @@ fn other_robot_e2_runs_pass_the_prediction_test() {
 }
 
 /// A run whose policy folder predates target actors (`actor.bpk` alone) still evaluates with
-/// its trained actor, and asking for the target actor says what is missing, naming the file.
+/// its trained actor — by default too, the JSON saying `"actor": "online"` — and asking for the
+/// target actor says what is missing, naming the file.
 #[test]
 fn a_policy_without_a_target_actor_is_a_clear_error() {
     let committed = root().join("results/ur3-td3-e1");
@@ -562,6 +575,11 @@ fn a_policy_without_a_target_actor_is_a_clear_error() {
     .unwrap();
     let j = eval_json("actor.bpk alone", &dir, &[]);
     assert_eq!(j["success_rate"], 1.0, "{j}");
+    assert_eq!(j["actor"], "online", "{j}");
+    assert_eq!(
+        eval_json("actor.bpk alone", &dir, &["--actor", "online"]),
+        j
+    );
     let o = armgym(&["eval", &dir.display().to_string(), "--actor", "target"]);
     assert_eq!(o.status.code(), Some(2));
     let e = String::from_utf8_lossy(&o.stderr);

@@ -260,6 +260,9 @@ fn train_on_this_thread(
 /// # Errors
 /// A message naming what is missing or invalid (a policy folder from before target actors were
 /// kept has no `actor_target.bpk`; SAC has no target actor).
+///
+/// The actor is always chosen here; [`load_policy_run`] loads the one the run delivers
+/// (DDPG's/TD3's target actor, SAC's only actor) when the caller has no preference.
 pub fn load_run(
     run_dir: &Path,
     actor: ActorWeights,
@@ -312,6 +315,42 @@ pub fn load_run(
         .load_policy(&dir, actor)
         .map_err(|e| RunError::Train(e.into()))?;
     Ok((resolved, agent))
+}
+
+/// Loads a run's agent as [`load_run`] does, with `actor` acting, or without one (`None`) the
+/// actor the run delivers ([`ActorWeights::delivered`]: DDPG's and TD3's target actor, SAC's
+/// only actor); returns which actor acts. A DDPG/TD3 run whose checkpoint or policy folder
+/// predates target actors (no `actor_target.bpk`) delivers its trained actor, and the returned
+/// [`ActorWeights::Online`] says so; an explicit `Some(actor)` is exactly [`load_run`].
+///
+/// # Errors
+/// As [`load_run`].
+pub fn load_policy_run(
+    run_dir: &Path,
+    actor: Option<ActorWeights>,
+) -> Result<(Resolved, Box<dyn OffPolicyAlgorithm>, ActorWeights), RunError> {
+    if let Some(actor) = actor {
+        let (resolved, agent) = load_run(run_dir, actor)?;
+        return Ok((resolved, agent, actor));
+    }
+    // Which actor a run delivers depends on its algorithm: read its configuration first (a
+    // second, cheap build of the agent), then whether its newest weights hold a target actor.
+    let (resolved, agent) = load_run(run_dir, ActorWeights::Online)?;
+    let mut actor = ActorWeights::delivered(agent.has_target_actor());
+    if actor == ActorWeights::Target {
+        let dir = match latest_checkpoint(run_dir) {
+            Some(ckpt) => ckpt.join("agent"),
+            None => run_dir.join(POLICY_DIR),
+        };
+        if !dir.join(ActorWeights::Target.file()).is_file() {
+            actor = ActorWeights::Online;
+        }
+    }
+    if actor == ActorWeights::Online {
+        return Ok((resolved, agent, actor));
+    }
+    let (resolved, agent) = load_run(run_dir, actor)?;
+    Ok((resolved, agent, actor))
 }
 
 /// The default run directory `<logging.dir>/<name>/<run-id>`.

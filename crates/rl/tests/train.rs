@@ -221,6 +221,14 @@ fn checkpoint_and_resume_keep_the_counters_and_the_agent() {
     let mut act_t = vec![0.0; 15];
     t.act(&obs, true, &mut act_t).unwrap();
     assert_ne!(act_t, act1, "the target actor lags the trained one");
+    // The actor the run delivers (no choice given) is TD3's target actor, and says so; the
+    // summary names it too.
+    assert_eq!(s.policy_actor.as_deref(), Some("target"));
+    let (_, mut d, which) = run::load_policy_run(&dir, None).unwrap();
+    assert_eq!(which, armgym_rl::ActorWeights::Target);
+    let mut act_d = vec![0.0; 15];
+    d.act(&obs, true, &mut act_d).unwrap();
+    assert_eq!(act_d, act_t);
     let policy = dir.join(armgym_rl::POLICY_DIR);
     for (which, want) in [
         (armgym_rl::ActorWeights::Online, &act1),

@@ -25,6 +25,10 @@ pub(crate) fn adam(epsilon: f64) -> ModuleOptimizer {
 }
 
 /// Which weights act when a trained deterministic agent is evaluated or deployed.
+///
+/// `Default` is [`ActorWeights::Online`], the one every agent has; the actor a trained run
+/// delivers (what loading a run acts with unless told otherwise) is
+/// [`ActorWeights::delivered`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum ActorWeights {
     /// The actor being trained: what SB3's `predict` uses, so the thesis's prediction tests.
@@ -38,6 +42,18 @@ pub enum ActorWeights {
 }
 
 impl ActorWeights {
+    /// The actor a trained agent delivers as its policy: the target actor of an agent that
+    /// keeps one (DDPG, TD3), whose prediction-test position error stays at 1.6–2.3 mm over
+    /// eleven UR3 E1 TD3 seeds against the trained actor's 2.7–7.3 mm (results/README.md;
+    /// the thesis: 2.44 mm); else the only actor there is (SAC: [`ActorWeights::Online`]).
+    pub fn delivered(has_target_actor: bool) -> ActorWeights {
+        if has_target_actor {
+            ActorWeights::Target
+        } else {
+            ActorWeights::Online
+        }
+    }
+
     /// `"online"` or `"target"`, as the CLI and JSON outputs spell it.
     pub fn name(&self) -> &'static str {
         match self {

@@ -40,6 +40,11 @@ pub struct TrainSummary {
     /// Where this session's wall time went (absent in summaries written before it existed).
     #[serde(default)]
     pub time_breakdown: Option<TimeBreakdown>,
+    /// Which actor the run delivers as its policy (`"target"` for DDPG/TD3, `"online"` for
+    /// SAC: [`crate::ActorWeights::delivered`]), the one `eval` and `predict` load by default
+    /// (absent in summaries written before it existed).
+    #[serde(default)]
+    pub policy_actor: Option<String>,
 }
 
 /// Seconds of wall time one training session spent in each part of the loop.
@@ -98,6 +103,7 @@ pub fn summarize(rows: &[LogRow], times: &[f64], criterion: f64) -> TrainSummary
         elapsed_s: 0.0,
         steps_per_s: 0.0,
         time_breakdown: None,
+        policy_actor: None,
     }
 }
 

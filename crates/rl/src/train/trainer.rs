@@ -480,6 +480,11 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
         };
         self.times.total_s = clock.session();
         summary.time_breakdown = Some(self.times);
+        summary.policy_actor = Some(
+            crate::ActorWeights::delivered(self.agent.has_target_actor())
+                .name()
+                .to_string(),
+        );
         let json = serde_json::to_vec_pretty(&summary).expect("summary serialises");
         crate::record::write_atomic(&self.run_dir.join("summary.json"), &json)?;
         Ok(summary)

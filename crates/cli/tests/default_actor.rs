@@ -1,0 +1,127 @@
+//! Which actor `armgym eval` and `armgym predict` act with when `--actor` is not given: the
+//! actor the run delivers, resolved per algorithm — DDPG's/TD3's Polyak-averaged target actor
+//! (on the committed TD3 run), SAC's only (online) actor (on a tiny SAC run trained here) —
+//! bit for bit what the explicit `--actor` gives, and said in the JSON, on stderr and in
+//! `armgym train`'s summary.
+
+mod common;
+
+use common::{armgym, root, temp_dir};
+
+use serde_json::Value;
+use std::process::Output;
+
+fn ok(o: &Output) -> (String, String) {
+    assert!(
+        o.status.success(),
+        "exit {:?}: {}",
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    (
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+/// `armgym eval DIR --targets 20 --seed 7` plus `extra`: its whole stdout (JSON and Markdown
+/// rows) and stderr.
+fn eval(dir: &str, extra: &[&str]) -> (String, String) {
+    let mut args = vec!["eval", dir, "--targets", "20", "--seed", "7"];
+    args.extend_from_slice(extra);
+    ok(&armgym(&args))
+}
+
+/// The JSON part of `armgym eval`'s stdout (before the Markdown rows).
+fn json(stdout: &str) -> Value {
+    let text = stdout.split("\n|").next().unwrap_or_default();
+    serde_json::from_str(text).unwrap_or_else(|e| panic!("{e}: {stdout}"))
+}
+
+#[test]
+fn td3_default_is_the_target_actor() {
+    let dir = root().join("results/ur3-td3-e1").display().to_string();
+    let (default, note) = eval(&dir, &[]);
+    let (target, _) = eval(&dir, &["--actor", "target"]);
+    let (online, _) = eval(&dir, &["--actor", "online"]);
+    // Bit-identical output, actor name and Markdown label included.
+    assert_eq!(default, target);
+    assert_eq!(json(&default)["actor"], "target", "{default}");
+    assert!(default.contains("TD3 (target actor)"), "{default}");
+    assert!(note.contains("target actor"), "{note}");
+    // The two actors act differently, so the comparison above can fail.
+    assert_eq!(json(&online)["actor"], "online");
+    assert_ne!(
+        json(&online)["mean_abs_position_error"],
+        json(&default)["mean_abs_position_error"]
+    );
+    // `armgym predict`: the same episode as with `--actor target`.
+    let out = temp_dir("td3-predict").display().to_string();
+    let predict = |extra: &[&str]| {
+        let mut args = vec!["predict", &dir, "--out", &out];
+        args.extend_from_slice(extra);
+        let (stdout, _) = ok(&armgym(&args));
+        serde_json::from_str::<Value>(&stdout).unwrap_or_else(|e| panic!("{e}: {stdout}"))
+    };
+    let (p, pt) = (predict(&[]), predict(&["--actor", "target"]));
+    assert_eq!(p, pt);
+    assert_eq!(p["actor"], "target");
+}
+
+#[test]
+fn sac_default_is_its_only_actor() {
+    let dir = temp_dir("sac");
+    let (dir_s, exp) = (
+        dir.display().to_string(),
+        root()
+            .join("experiments/ur3_e1_sac.toml")
+            .display()
+            .to_string(),
+    );
+    let mut args = vec!["train", &exp, "--steps", "300", "--out", &dir_s];
+    for set in [
+        "training.eval_every=0",
+        "training.log_interval=2",
+        "training.threads=1",
+        "agent.batch_size=32",
+        "agent.net_arch={ hidden = [32, 32], activation = \"relu\" }",
+        "environment.ik.preset=\"fast\"",
+        "logging.tensorboard=false",
+    ] {
+        args.extend(["--set", set]);
+    }
+    let (summary, train_note) = ok(&armgym(&args));
+    let summary: Value = serde_json::from_str(&summary).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(summary["policy_actor"], "online", "{summary}");
+    assert!(train_note.contains("online actor"), "{train_note}");
+    let written: Value =
+        serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(written["policy_actor"], "online");
+
+    let (default, note) = eval(&dir_s, &[]);
+    let (online, _) = eval(&dir_s, &["--actor", "online"]);
+    assert_eq!(default, online);
+    assert_eq!(json(&default)["actor"], "online");
+    assert_eq!(json(&default)["algorithm"], "SAC");
+    assert!(note.contains("only actor"), "{note}");
+    // Sampled actions: the same seed gives the same samples; a different seed others, so the
+    // identity above is the actor's and not a constant output.
+    let (other_seed, _) = ok(&armgym(&["eval", &dir_s, "--targets", "20", "--seed", "8"]));
+    assert_ne!(other_seed, default);
+    // The explicit target actor stays the clear error it was.
+    let o = armgym(&["eval", &dir_s, "--actor", "target"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("no target actor"), "{e}");
+    // `armgym predict`: the same episode as with `--actor online`.
+    let out = temp_dir("sac-predict").display().to_string();
+    let predict = |extra: &[&str]| {
+        let mut args = vec!["predict", &dir_s, "--out", &out];
+        args.extend_from_slice(extra);
+        let (stdout, _) = ok(&armgym(&args));
+        serde_json::from_str::<Value>(&stdout).unwrap_or_else(|e| panic!("{e}: {stdout}"))
+    };
+    let (p, po) = (predict(&[]), predict(&["--actor", "online"]));
+    assert_eq!(p, po);
+    assert_eq!(p["actor"], "online");
+}
