@@ -1,6 +1,6 @@
 //! `armgym eval RUN_DIR [--targets 100] [--seed S] [--deterministic]
-//! [--actor auto|online|target]`: the thesis's prediction test (THESIS_CODE.md §2.3) on a trained run's newest checkpoint:
-//! `targets` fresh targets, one episode each, acting as the thesis's scripts did (SB3's
+//! [--actor auto|online|target]`: the thesis's prediction test (THESIS_CODE.md §2.3) on a
+//! trained run's newest checkpoint: `targets` fresh targets, one episode each, acting as the thesis's scripts did (SB3's
 //! `predict` default: SAC samples from its policy, DDPG and TD3 act deterministically;
 //! `--deterministic` makes SAC give its mean action too; by default (`--actor auto`) DDPG's and
 //! TD3's Polyak-averaged target actor acts, SAC's only actor for SAC; `--actor online` makes the
