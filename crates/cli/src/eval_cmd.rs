@@ -1,17 +1,17 @@
-//! `armgym eval RUN_DIR [--targets 100] [--seed S] [--deterministic]
-//! [--actor auto|online|target]`: the thesis's prediction test (THESIS_CODE.md §2.3) on a
-//! trained run's newest checkpoint: `targets` fresh targets, one episode each, acting as the thesis's scripts did (SB3's
-//! `predict` default: SAC samples from its policy, DDPG and TD3 act deterministically;
-//! `--deterministic` makes SAC give its mean action too; by default (`--actor auto`) DDPG's and
-//! TD3's Polyak-averaged target actor acts, SAC's only actor for SAC; `--actor online` makes the
-//! trained actor act, as the thesis did; the JSON's `"actor"` says which acted); success rate = successes /
-//! targets; mean reward, episode length and absolute position error summed over the
-//! *successful* episodes and divided by the number of targets (the thesis's way), and also
-//! divided by the number of successes (`*_per_success`). The same figures of a straight-line
-//! controller (`a = clip((p_d − p)/step)`, [`armgym_env::policy::proportional`]) on the same
-//! targets come under `"straight_line"`: what a reacher that never detours scores on this
-//! draw, so a run is compared with the task's geometry and not with another draw of targets.
-//! JSON on stdout, then a Markdown table row for the policy and one for the straight line.
+//! `armgym eval RUN_DIR [--targets 100] [--seed S] [--deterministic] [--actor auto|online|target]`:
+//! the thesis's prediction test (THESIS_CODE.md §2.3) on a trained run's newest checkpoint:
+//! `targets` fresh targets, one episode each, acting as the thesis's scripts did (SB3's `predict`
+//! default: SAC samples from its policy, DDPG and TD3 act deterministically; `--deterministic`
+//! makes SAC give its mean action too; by default (`--actor auto`) DDPG's and TD3's Polyak-averaged
+//! target actor acts, SAC's only actor for SAC; `--actor online` makes the trained actor act, as
+//! the thesis did; the JSON's `"actor"` says which acted); success rate = successes / targets; mean
+//! reward, episode length and absolute position error summed over the *successful* episodes and
+//! divided by the number of targets (the thesis's way), and also divided by the number of successes
+//! (`*_per_success`). The same figures of a straight-line controller (`a = clip((p_d − p)/step)`,
+//! [`armgym_env::policy::proportional`]) on the same targets come under `"straight_line"`: what a
+//! reacher that never detours scores on this draw, so a run is compared with the task's geometry
+//! and not with another draw of targets. JSON on stdout, then a Markdown table row for the policy
+//! and one for the straight line.
 
 use crate::train_cmd::ActorArg;
 use armgym_rl::ReachVecEnv;
