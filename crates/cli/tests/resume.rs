@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::root;
+use common::{has_checkpoint, root, SUMMARY_KEYS};
 
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -45,20 +45,6 @@ fn command(args: &[String]) -> Command {
         .stdout(Stdio::null())
         .stderr(Stdio::null());
     c
-}
-
-/// Whether the run has written a complete checkpoint. Only a `step_*` folder counts, as for the
-/// trainer: `.partial-step_*` already holds
-/// `trainer_state.json` just before its rename, and a kill there leaves nothing to resume.
-fn has_checkpoint(dir: &Path) -> bool {
-    std::fs::read_dir(dir.join("checkpoints"))
-        .map(|d| {
-            d.filter_map(|e| e.ok()).any(|e| {
-                e.file_name().to_string_lossy().starts_with("step_")
-                    && e.path().join("trainer_state.json").is_file()
-            })
-        })
-        .unwrap_or(false)
 }
 
 /// progress.csv without the wall-clock columns, and eval.csv.
@@ -153,14 +139,7 @@ fn a_run_killed_at_any_moment_resumes_to_the_uninterrupted_run() {
         serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap()
     };
     let (s1, s2) = (summary(&whole), summary(&cut));
-    for key in [
-        "total_timesteps",
-        "n_updates",
-        "rows",
-        "first_step_at_criterion",
-        "fraction_at_criterion",
-        "mean_reward_from_criterion",
-    ] {
+    for key in SUMMARY_KEYS {
         assert_eq!(s1[key], s2[key], "summary {key}");
     }
     let _ = std::fs::remove_dir_all(&base);

@@ -4,13 +4,12 @@
 //! damaged run directories are resumed or restarted and never reported; bad sweep files exit
 //! with code 2 naming the file and the key.
 
+mod common;
+
+use common::{has_checkpoint, root, SUMMARY_KEYS};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant, SystemTime};
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 fn base(name: &str) -> PathBuf {
     let b = std::env::temp_dir().join(format!("armgym-sweep-{name}-{}", std::process::id()));
@@ -133,29 +132,13 @@ fn assert_same_run(a: &Path, b: &Path) {
         assert_eq!(prediction(a, f), prediction(b, f), "{f} of {}", b.display());
     }
     let (s, t) = (summary(a), summary(b));
-    for key in [
-        "total_timesteps",
-        "n_updates",
-        "rows",
-        "first_step_at_criterion",
-        "fraction_at_criterion",
-        "mean_reward_from_criterion",
-    ] {
+    for key in SUMMARY_KEYS {
         assert_eq!(s[key], t[key], "summary {key} of {}", b.display());
     }
 }
 
 fn any(out: &Path, f: &dyn Fn(&Path) -> bool) -> bool {
     run_dirs(out).iter().any(|d| f(d))
-}
-
-fn has_checkpoint(d: &Path) -> bool {
-    std::fs::read_dir(d.join("checkpoints"))
-        .map(|r| {
-            r.flatten()
-                .any(|e| e.path().join("trainer_state.json").is_file())
-        })
-        .unwrap_or(false)
 }
 
 /// Processes whose command line names `dir` (children an interrupted sweep left behind).

@@ -19,6 +19,31 @@ pub const THESIS_LABELS: [&str; 6] = [
     "Epson LS3",
 ];
 
+/// The `summary.json` keys two runs of the same configuration and seed must agree on (the wall
+/// time and speed keys aside).
+pub const SUMMARY_KEYS: [&str; 6] = [
+    "total_timesteps",
+    "n_updates",
+    "rows",
+    "first_step_at_criterion",
+    "fraction_at_criterion",
+    "mean_reward_from_criterion",
+];
+
+/// Whether a run directory holds a finished checkpoint: a `checkpoints/step_*` folder with its
+/// `trainer_state.json`, as the trainer resumes from. A `.partial-step_*` folder already holds
+/// that file just before its rename, and a kill then leaves nothing to resume.
+pub fn has_checkpoint(dir: &Path) -> bool {
+    std::fs::read_dir(dir.join("checkpoints"))
+        .map(|d| {
+            d.filter_map(|e| e.ok()).any(|e| {
+                e.file_name().to_string_lossy().starts_with("step_")
+                    && e.path().join("trainer_state.json").is_file()
+            })
+        })
+        .unwrap_or(false)
+}
+
 /// The workspace root (experiments/, robots/, results/).
 pub fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
