@@ -25,6 +25,7 @@ mod rollout_cmd;
 mod sweep_cmd;
 mod train_cmd;
 mod urdf_cmd;
+mod view_cmd;
 mod workspace_cmd;
 
 use clap::{Parser, Subcommand};
@@ -68,6 +69,9 @@ enum Command {
     /// the end-effector path, its cubic B-spline smoothing (JSON), path.csv, bspline.csv and
     /// predict.svg.
     Predict(predict_cmd::PredictArgs),
+    /// A 3-D view of a run's episodes (or a robot file's configurations) in one self-contained
+    /// HTML page: arm, collision boxes, task boxes, trails, B-spline paths.
+    View(view_cmd::ViewArgs),
     /// Learning curves of a run (success rate, reward, episode length): RUN_DIR/curves.svg.
     Plot(plot::PlotArgs),
     /// Runs a sweep file's runs (experiments × grid variants × seeds) on a local pool or as a
@@ -129,6 +133,7 @@ fn main() -> ExitCode {
         Command::Train(args) => train_cmd::run(args, &mut out),
         Command::Eval(args) => eval_cmd::run(args, &mut out),
         Command::Predict(args) => predict_cmd::run(args, &mut out),
+        Command::View(args) => view_cmd::run(args, &mut out),
         Command::Plot(args) => plot::run(args, &mut out),
         Command::Sweep(args) => sweep_cmd::run(args, &mut out),
         Command::Report(args) => report_cmd::run(args, &mut out),

@@ -183,29 +183,44 @@ fn round6(v: f64) -> String {
     format!("{:.4}", v + 0.0)
 }
 
+/// A trained run's policy ready to act in its environment (as `armgym predict` and
+/// `armgym view` load it): `run_dir` must be a directory; threads set from the run's
+/// configuration; the agent's observation size checked against the environment's.
+pub(crate) fn load_acting(
+    run_dir: &std::path::Path,
+    actor: crate::train_cmd::ActorArg,
+) -> anyhow::Result<(
+    Box<dyn armgym_rl::OffPolicyAlgorithm>,
+    armgym_rl::ActorWeights,
+    std::sync::Arc<armgym_env::EnvSpec>,
+)> {
+    if !run_dir.is_dir() {
+        return Err(InputError(format!(
+            "RUN_DIR {}: not a directory (expected a run directory written by armgym train)",
+            run_dir.display()
+        ))
+        .into());
+    }
+    let (resolved, agent, acting) = crate::train_cmd::load(run_dir, actor)?;
+    armgym_rl::run::set_threads(resolved.run.training.threads);
+    let spec = armgym_rl::run::env_spec(&resolved).map_err(InputError)?;
+    if agent.obs_dim() != OBS_LEN {
+        anyhow::bail!(
+            "{}: the agent expects observations of {} values, the environment gives {OBS_LEN}",
+            run_dir.display(),
+            agent.obs_dim()
+        );
+    }
+    Ok((agent, acting, spec))
+}
+
 /// Runs the command.
 pub fn run(args: &PredictArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let choice = match &args.target {
         Some(s) => parse_target(s)?,
         None => TargetChoice::Static,
     };
-    if !args.run_dir.is_dir() {
-        return Err(InputError(format!(
-            "RUN_DIR {}: not a directory (expected a run directory written by armgym train)",
-            args.run_dir.display()
-        ))
-        .into());
-    }
-    let (resolved, mut agent, acting) = crate::train_cmd::load(&args.run_dir, args.actor)?;
-    armgym_rl::run::set_threads(resolved.run.training.threads);
-    let spec = armgym_rl::run::env_spec(&resolved).map_err(InputError)?;
-    if agent.obs_dim() != OBS_LEN {
-        anyhow::bail!(
-            "{}: the agent expects observations of {} values, the environment gives {OBS_LEN}",
-            args.run_dir.display(),
-            agent.obs_dim()
-        );
-    }
+    let (mut agent, acting, spec) = load_acting(&args.run_dir, args.actor)?;
     let task = spec.task();
     let mut env = Env::new(spec.clone(), args.seed, 0);
     let (target, source) = match choice {

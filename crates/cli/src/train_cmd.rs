@@ -129,6 +129,22 @@ pub fn run(args: &TrainArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             Err(e) => eprintln!("armgym train: warning: no curves.svg: {e:#}"),
         }
     }
+    // The view of the delivered policy's episodes (logging.view); like the curves, a problem
+    // here must not lose the summary of a finished run.
+    if resolved.run.logging.view {
+        let file = run_dir.join("view.html");
+        match crate::view_cmd::write_run_view(
+            &run_dir,
+            resolved.run.training.eval_episodes.max(1),
+            crate::view_cmd::DEFAULT_SEED,
+            ActorArg::Auto,
+            false,
+            &file,
+        ) {
+            Ok(w) => json["view"] = serde_json::Value::String(w.file.display().to_string()),
+            Err(e) => eprintln!("armgym train: warning: no view.html: {e:#}"),
+        }
+    }
     writeln!(out, "{}", serde_json::to_string_pretty(&json)?)?;
     if let Some(actor) = &summary.policy_actor {
         eprintln!(

@@ -141,8 +141,8 @@ pub use train::checkpoint::{
     latest_checkpoint, Checkpointer, TrainerState, BURN_VERSION, POLICY_DIR,
 };
 pub use train::evaluation::{
-    evaluate, evaluate_with, run_episode, Episode, EpisodeEnv, EpisodeRow, EvalActions, PolicyFn,
-    Scores,
+    evaluate, evaluate_with, record_episodes, run_episode, Episode, EpisodeEnv, EpisodeRow,
+    EvalActions, PolicyFn, Scores,
 };
 pub use train::hooks::{EvalEvent, NoHooks, RolloutEvent, StepEvent, TrainHooks};
 pub use train::stats::EpisodeStats;

@@ -26,6 +26,7 @@
 //! dir = "results"
 //! tensorboard = true
 //! csv = true
+//! view = true               # RUN_DIR/view.html of the policy's episodes at the end (armgym train)
 //! ```
 //!
 //! Unknown keys are errors naming the key.
@@ -135,6 +136,9 @@ pub struct LoggingConfig {
     pub tensorboard: bool,
     /// Write `progress.csv` and `eval.csv`. true.
     pub csv: bool,
+    /// After training, write `view.html`: a 3-D view of the delivered policy's episodes on
+    /// `training.eval_episodes` evaluation targets (`armgym view RUN_DIR`). true.
+    pub view: bool,
 }
 
 impl Default for LoggingConfig {
@@ -143,6 +147,7 @@ impl Default for LoggingConfig {
             dir: PathBuf::from("results"),
             tensorboard: true,
             csv: true,
+            view: true,
         }
     }
 }
@@ -387,6 +392,13 @@ mod tests {
         }
         assert!(parse("[training]\nseed = 1\n").is_ok());
         assert!(!parse("[logging]\ncsv = false\n").unwrap().logging.csv);
+        assert!(parse("").unwrap().logging.view);
+        assert!(!parse("[logging]\nview = false\n").unwrap().logging.view);
+        let e = parse("[logging]\nview = \"no\"\n").unwrap_err();
+        assert!(
+            e.starts_with("[logging]: key `view`") && e.contains("boolean"),
+            "{e}"
+        );
         let linear = parse("[agent]\nlearning_rate_schedule = \"linear\"\n").unwrap();
         match linear.algorithm {
             AlgorithmConfig::Td3(c) => assert_eq!(c.learning_rate_schedule, LrSchedule::Linear),

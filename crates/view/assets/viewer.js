@@ -332,8 +332,8 @@ function show() {
     (e.target ? `target (${e.target.map((v) => v.toFixed(4)).join(', ')}) m, distance ${fmt(dist, 4)} m\n` : '') +
     `q = [${q.map((v) => v.toFixed(3)).join(', ')}]\n` +
     `${e.joints.length - 1} steps` +
-    (e.end_reason ? `, ended: ${e.end_reason}` : '') +
-    (e.success !== null && e.success !== undefined ? (e.success ? ', success' : ', no success') : '') +
+    (e.end_reason ? `, end reason: ${e.end_reason}` : '') +
+    (e.success !== null && e.success !== undefined ? (e.success ? ' (success)' : ' (no success)') : '') +
     (e.final_distance !== null && e.final_distance !== undefined ? `, final distance ${fmt(e.final_distance, 4)} m` : '') +
     (e.reward !== null && e.reward !== undefined ? `, return ${fmt(e.reward, 2)}` : '');
   report.state = { ep: state.ep, t: state.t, ee: shownEe, hash: location.hash };

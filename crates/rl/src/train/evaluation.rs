@@ -203,6 +203,8 @@ impl Scores {
 pub struct Episode {
     /// End-effector positions (m) after reset and after every step.
     pub path: Vec<[f64; 3]>,
+    /// Joint configurations after reset and after every step (one per path point).
+    pub joints: Vec<Vec<f64>>,
     /// Steps taken.
     pub steps: u32,
     /// `is_success` at the last step.
@@ -230,11 +232,13 @@ pub fn run_episode(
 ) -> crate::Result<Episode> {
     let mut obs = env.reset_with_target(target);
     let mut path = vec![env.position()];
+    let mut joints = vec![env.joints().to_vec()];
     let mut action = [0.0f32; armgym_env::ACTION_LEN];
     let max_steps = env.spec().config().max_steps;
     let start = env.position();
     let mut ep = Episode {
         path: Vec::new(),
+        joints: Vec::new(),
         steps: 0,
         success: false,
         reward: 0.0,
@@ -253,6 +257,7 @@ pub fn run_episode(
         }
         let step = env.step(action);
         path.push(env.position());
+        joints.push(env.joints().to_vec());
         ep.steps += 1;
         ep.reward += f64::from(step.reward);
         ep.success = step.info.is_success;
@@ -264,7 +269,30 @@ pub fn run_episode(
         }
     }
     ep.path = path;
+    ep.joints = joints;
     Ok(ep)
+}
+
+/// `n` episodes of `spec`'s environment, episode i towards the first target of environment i
+/// of a batch seeded with `seed` — the targets [`evaluate`] gives the same episodes with that
+/// seed — each run by [`run_episode`] (`deterministic` as there).
+///
+/// # Errors
+/// The agent's error (an observation of the wrong size).
+pub fn record_episodes(
+    agent: &mut dyn OffPolicyAlgorithm,
+    spec: &std::sync::Arc<armgym_env::EnvSpec>,
+    seed: u64,
+    n: usize,
+    deterministic: bool,
+) -> crate::Result<Vec<Episode>> {
+    (0..n as u64)
+        .map(|i| {
+            let mut env = Env::new(spec.clone(), seed, i);
+            let target = env.goal();
+            run_episode(agent, &mut env, target, deterministic)
+        })
+        .collect()
 }
 
 #[cfg(test)]
