@@ -401,10 +401,16 @@ function resize() {
   }
 }
 controls.addEventListener('change', () => { needsRender = true; });
+// Time spent in show() (FK and scene updates) and render() (three.js and WebGL), for the
+// frame-rate report.
+const cost = { show_ms: 0, shows: 0, render_ms: 0, renders: 0 };
 function render() {
+  const t0 = performance.now();
   resize();
   renderer.render(scene, camera);
   needsRender = false;
+  cost.render_ms += performance.now() - t0;
+  cost.renders++;
 }
 let last = null;
 let rafCount = 0;
@@ -420,8 +426,11 @@ function tick(now) {
       t = 0;
     }
     if (t !== state.t) {
+      const t0 = performance.now();
       setFrame(t);
       show();
+      cost.show_ms += performance.now() - t0;
+      cost.shows++;
     }
   }
   last = now;
@@ -483,9 +492,16 @@ if (hash.has('fps')) {
   show();
   const start = performance.now();
   const startCount = rafCount;
+  for (const k of Object.keys(cost)) cost[k] = 0;
   const check = (now) => {
     if (now - start >= seconds * 1000) {
-      report.fps = { frames: rafCount - startCount, seconds: (now - start) / 1000, fps: (rafCount - startCount) / ((now - start) / 1000) };
+      report.fps = {
+        frames: rafCount - startCount, seconds: (now - start) / 1000,
+        fps: (rafCount - startCount) / ((now - start) / 1000),
+        show_ms_mean: cost.shows ? cost.show_ms / cost.shows : null,
+        render_ms_mean: cost.renders ? cost.render_ms / cost.renders : null,
+        canvas: [canvas.width, canvas.height],
+      };
       writeReport();
       const done = document.createElement('div');
       done.id = 'armgym-fps-done';
