@@ -137,7 +137,7 @@ if (task) {
   scene.add(aabbObject(task.target, 0x38a169, true));
   const o = task.obstacle;
   if (o) {
-    const mat = new THREE.MeshStandardMaterial({ color: 0xc53030, roughness: 0.6 });
+    const mat = new THREE.MeshStandardMaterial({ color: 0x9b2c2c, roughness: 0.6 });
     if (o.kind === 'sphere') {
       const s = new THREE.Mesh(new THREE.SphereGeometry(o.radius, 32, 16), mat);
       s.position.set(...o.center);
@@ -214,8 +214,11 @@ function line(points, mat) {
 }
 const trail = line([[0, 0, 0]], trailMat);
 const smooth = line([[0, 0, 0]], smoothMat);
-const target = new THREE.Mesh(new THREE.SphereGeometry(0.008, 16, 8), targetMat);
-scene.add(trail, smooth, target);
+const target = new THREE.Mesh(new THREE.SphereGeometry(0.009, 16, 8), targetMat);
+// The trail's points as dots (a line is one pixel wide), as many as frames shown.
+const maxFrames = Math.max(...episodes.map((e) => e.joints.length));
+const dots = new THREE.InstancedMesh(new THREE.SphereGeometry(0.004, 8, 4), new THREE.MeshBasicMaterial({ color: 0x2b6cb0 }), maxFrames);
+scene.add(trail, smooth, target, dots);
 
 // --- Camera: looks at the task's Search box (or the arm) from the front right, z up. ---
 const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 50);
@@ -312,6 +315,7 @@ function show() {
   });
   place(toolFrame, c.ee);
   trail.visible = state.trail;
+  dots.visible = state.trail;
   smooth.visible = state.smooth && e.smoothed.length > 1;
   target.visible = !!e.target;
   if (e.target) target.position.set(...e.target);
@@ -354,9 +358,17 @@ function setEpisode(i) {
   }
   trail.geometry.setDrawRange(0, state.t + 1);
 }
+const dotMatrix = new THREE.Matrix4();
 function setFrame(t) {
   state.t = t;
   trail.geometry.setDrawRange(0, t + 1);
+  const path = episodes[state.ep].path;
+  for (let k = 0; k <= t; k++) {
+    dotMatrix.makeTranslation(path[k][0], path[k][1], path[k][2]);
+    dots.setMatrixAt(k, dotMatrix);
+  }
+  dots.count = t + 1;
+  dots.instanceMatrix.needsUpdate = true;
 }
 
 ui.episode.addEventListener('change', () => {
