@@ -9,10 +9,11 @@
 //!   `armgym eval --targets N --seed S`. Each shows its trail (the achieved goal), its
 //!   B-spline smoothing as `armgym predict` computes it, the target, its end reason and final
 //!   distance. Default `--out`: `RUN_DIR/view.html`.
-//! * A robot file: the configurations of `--input` (CSV `q1,…,qn`, one frame per row) or,
-//!   without it, the task's home; the task (`--task`, default the file's first task in name
-//!   order; none if the file has no tasks) gives the Search and Target boxes and the obstacle.
-//!   Default `--out`: `<robot file stem>-view.html` in the current directory.
+//! * A robot file: the configurations of `--input` (CSV `q1,…,qn`, one frame per row; values
+//!   outside the joint limits are shown as given, as `armgym fk` evaluates them) or, without
+//!   it, the task's home (all zeros without a task); the task (`--task`, default the file's
+//!   first task in name order; none if the file has no tasks) gives the Search and Target boxes
+//!   and the obstacle. Default `--out`: `<robot file stem>-view.html` in the current directory.
 //!
 //! JSON on stdout: the file, its size, the episodes' outcomes and the seconds taken.
 

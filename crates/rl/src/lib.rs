@@ -22,7 +22,7 @@
 //! - `buffers/`: `replay.rs` ([`ReplayBuffer`], struct of arrays, N interleaved environments)
 //!   and `her.rs` ([`HerSampler`], goal relabelling at sample time, a sampling plug-in).
 //! - `train/`: `trainer.rs` ([`Trainer`], the loop), `rollout.rs` (the collection step),
-//!   `evaluation.rs` ([`evaluate`], [`Scores`], [`run_episode`]), `checkpoint.rs`
+//!   `evaluation.rs` ([`evaluate`], [`Scores`], [`run_episode`], [`record_episodes`]), `checkpoint.rs`
 //!   ([`latest_checkpoint`], save and resume), `stats.rs` (the 100-episode statistics),
 //!   `summary.rs` ([`TrainSummary`], THESIS_CODE §2.2), `hooks.rs` ([`TrainHooks`]: a caller
 //!   observes a run without editing the loop).

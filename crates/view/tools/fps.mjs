@@ -4,6 +4,7 @@
 //
 //   node --experimental-websocket crates/view/tools/fps.mjs PAGE.html [SECONDS] [EPISODE]
 //
+// ARMGYM_FPS_WINDOW=W,H sets the window size (default 1000,700).
 // Uses the DevTools protocol over Chromium's --remote-debugging-port (Node 20's WebSocket).
 import { spawn } from 'node:child_process';
 import { mkdtempSync, rmSync, realpathSync } from 'node:fs';
@@ -19,7 +20,8 @@ const profile = mkdtempSync(join(tmpdir(), 'armgym-fps-'));
 const url = `file://${realpathSync(page)}#ep=${episode}&t=0&fps=${seconds}`;
 const chrome = spawn(process.env.ARMGYM_CHROMIUM || 'chromium', [
   '--headless', '--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-  '--hide-scrollbars', '--no-first-run', '--window-size=1000,700', '--remote-debugging-port=0',
+  '--hide-scrollbars', '--no-first-run', `--window-size=${process.env.ARMGYM_FPS_WINDOW || '1000,700'}`,
+  '--remote-debugging-port=0',
   `--user-data-dir=${profile}`, url,
 ], { stdio: ['ignore', 'ignore', 'pipe'] });
 const wsUrl = await new Promise((ok, no) => {
