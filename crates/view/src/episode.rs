@@ -156,3 +156,86 @@ pub(crate) fn check_episode(robot: &Robot, i: usize, e: &ViewEpisode) -> Result<
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{page, PageOptions, Scene};
+    use armgym_collision::CollisionModel;
+    use armgym_kinematics::load_robot;
+    use std::path::Path;
+
+    fn ur3() -> (Robot, CollisionModel) {
+        let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/ur3.toml");
+        let robot = load_robot(&file).unwrap();
+        let (_, model) = CollisionModel::load(&file).unwrap();
+        (robot, model)
+    }
+
+    #[test]
+    fn a_trajectorys_trail_is_armgyms_fk_and_its_smoothing_predicts() {
+        let (robot, _) = ur3();
+        let frames: Vec<Vec<f64>> = (0..8).map(|k| vec![0.1 * k as f64; 6]).collect();
+        let e = ViewEpisode::trajectory(&robot, "t", frames.clone()).unwrap();
+        for (q, p) in frames.iter().zip(&e.path) {
+            let want: [f64; 3] = fk(&robot, q).unwrap().translation.vector.into();
+            assert_eq!(*p, want);
+        }
+        let want: Vec<[f64; 3]> = smooth_path(&e.path)
+            .unwrap()
+            .samples
+            .into_iter()
+            .map(|(_, p)| p)
+            .collect();
+        assert_eq!(e.smoothed, want);
+        assert_eq!(e.smoothed.len(), 100);
+        // One configuration: a one-point trail, nothing to smooth.
+        let one = ViewEpisode::trajectory(&robot, "q", vec![vec![0.0; 6]]).unwrap();
+        assert_eq!(one.path.len(), 1);
+        assert!(one.smoothed.is_empty());
+    }
+
+    #[test]
+    fn bad_episodes_are_named() {
+        let (robot, model) = ur3();
+        let e = ViewEpisode::trajectory(&robot, "csv", vec![vec![0.0; 6], vec![0.0; 5]]);
+        assert_eq!(
+            e.unwrap_err().to_string(),
+            "episode 0 (csv), frame 1: 5 joint values, robot `Universal Robots UR3` has 6 joints"
+        );
+        let mut nan = vec![0.0; 6];
+        nan[2] = f64::NAN;
+        let e = ViewEpisode::trajectory(&robot, "csv", vec![nan]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "episode 0 (csv): frame 0, joint 3 is not finite"
+        );
+        assert!(matches!(
+            ViewEpisode::trajectory(&robot, "csv", vec![]),
+            Err(ViewError::Shape { .. })
+        ));
+        let scene = Scene::new(&robot, &model, None);
+        let opts = PageOptions::titled("t");
+        assert_eq!(page(&robot, &scene, &[], &opts), Err(ViewError::NoEpisodes));
+        let good = ViewEpisode::trajectory(&robot, "a", vec![vec![0.0; 6]; 3]).unwrap();
+        let mut short = good.clone();
+        short.label = "b".into();
+        short.path.pop();
+        let e = page(&robot, &scene, &[good.clone(), short], &opts).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "episode 1 (b): 2 path points for 3 frames (one per frame expected)"
+        );
+        let mut bad_target = good.clone();
+        bad_target.target = Some([0.0, f64::INFINITY, 0.0]);
+        let e = page(&robot, &scene, &[bad_target], &opts).unwrap_err();
+        assert_eq!(e.to_string(), "episode 0 (a): target is not finite");
+        // A good page holds its data block, the three.js sources and the viewer.
+        let html = page(&robot, &scene, &[good], &opts).unwrap();
+        assert!(html.starts_with("<!doctype html>"));
+        for id in ["armgym-data", "three-core", "three-module", "three-orbit"] {
+            assert_eq!(html.matches(&format!("id=\"{id}\"")).count(), 1, "{id}");
+        }
+        assert!(html.contains(crate::three::LICENSE));
+    }
+}
