@@ -478,6 +478,8 @@ window.armgymView = { fk, chain, state, episodes, show, snapshot };
 report.episodes = episodes.length;
 report.frames = episodes.map((e) => e.joints.length);
 report.last_ee = episodes.map((e, i) => fk(i, e.joints.length - 1));
+// Every link frame (row-major 4x4) of episode 0's last frame: the frames the boxes ride on.
+report.last_frames = chain(episodes[0].joints[episodes[0].joints.length - 1]).frames;
 resize();
 report.camera = {
   position: camera.position.toArray(), target: controls.target.toArray(), up: camera.up.toArray(),

@@ -6,7 +6,7 @@
 //! JavaScript error (collected by the page into `<pre id="armgym-errors">`, read with
 //! `--dump-dom`; a page with an injected error shows it, so the check can fail); (c) the
 //! page's own FK of the last frame of every episode equals armgym's FK to 1e-9 m, on every
-//! robot file; (d) the time slider and the episode picker change what is shown (the page drives
+//! robot file, and so do all its link frames (which the collision boxes ride on); (d) the time slider and the episode picker change what is shown (the page drives
 //! its real controls and reports the shown frame, its FK and a pixel checksum; screenshots of
 //! two hash states differ).
 //!
@@ -223,6 +223,20 @@ fn page_fk_controls_and_errors_on_every_robot() {
                 e.joints.last().unwrap(),
                 &last[i],
                 &format!("episode {i} last frame"),
+            );
+        }
+        // The link frames the collision boxes ride on, episode 0's last frame.
+        let frames = link_frames(&robot, episodes[0].joints.last().unwrap()).unwrap();
+        let page_frames = report["last_frames"].as_array().unwrap();
+        assert_eq!(page_frames.len(), robot.dof());
+        for (k, (f, m)) in frames.links().iter().zip(page_frames).enumerate() {
+            let h = f.to_homogeneous();
+            let err = (0..16)
+                .map(|i| (m[i].as_f64().unwrap() - h[(i / 4, i % 4)]).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                err <= 1e-9,
+                "{stem}: link frame {k}: |page − armgym| = {err:e}"
             );
         }
         // (d) the controls: initial state from the hash, the slider to 0, the picker to episode 1.
