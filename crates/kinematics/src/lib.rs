@@ -15,6 +15,8 @@
 //!   Sugihara's damping behind one interface, returning an [`IkResult`] that says why.
 //! - [`to_modified`], [`to_standard`]: conversion between the two DH forms.
 //! - [`random_configuration`], [`sample_workspace`]: Monte Carlo workspace sampling.
+//! - [`urdf::import_urdf`]: a URDF serial chain as an exact modified-DH robot;
+//!   [`robot_file_text`] writes any robot as a robot file.
 
 #![warn(missing_docs)]
 
@@ -27,8 +29,10 @@ mod joint;
 mod pose;
 mod robot;
 mod robot_file;
+mod robot_toml;
 mod sincos;
 mod singularity;
+pub mod urdf;
 mod workspace;
 
 pub use dh::{modified_matrix, standard_matrix, to_modified, to_standard, Convention, DhRow};
@@ -40,6 +44,7 @@ pub use joint::{Joint, JointKind, JointVector, PrismaticAxis};
 pub use pose::{pose_error, pose_from_rpy, quaternion_wxyz, rpy_from_rotation, Pose};
 pub use robot::Robot;
 pub use robot_file::{load_robot, parse_robot, RobotDocument, RESERVED_SECTIONS, ROBOT_KEYS};
+pub use robot_toml::robot_file_text;
 pub use singularity::{is_singular, singularity, Singularity};
 pub use workspace::{
     random_configuration, sample_workspace, WorkspaceError, WorkspaceEstimate,
