@@ -45,7 +45,9 @@ enum Command {
     Fk(fk_cmd::FkArgs),
     /// Inverse kinematics: target poses (CSV) and start configurations (CSV) to solutions (CSV).
     Ik(ik_cmd::IkArgs),
-    /// URDF of a robot from its DH table, with its collision boxes (stdout or --out FILE).
+    /// URDF tools: `urdf export ROBOT.toml` gives the URDF of a robot file (DH table and
+    /// collision boxes; `urdf ROBOT.toml` is the older spelling), `urdf import ROBOT.urdf` a
+    /// robot file from a URDF serial chain.
     Urdf(urdf_cmd::UrdfArgs),
     /// Monte Carlo reachable workspace: sampled end-effector positions (CSV), three projections
     /// (SVG), bounding box and voxel volume (JSON on stdout).
