@@ -126,8 +126,8 @@ fn import(args: &ImportArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         chain.fixed.join(", ")
     };
     let source = format!(
-        "Imported by `armgym urdf import` from {file}: the chain from link `{base}` to link \
-         `{tip}`,\njoints {joints} (fixed joints folded in: {fixed}).\nEach joint is one \
+        "Imported by `armgym urdf import` from {file}:\nthe chain from link `{base}` to link \
+         `{tip}`, joints {joints} (fixed joints folded in: {fixed}).\nEach joint is one \
          modified-DH row computed exactly from the URDF's <origin> and <axis>;\nbase and tool \
          frames hold the rest. FK equals the URDF's to {err:.1e} m (largest difference on 64\n\
          seeded random configurations within the limits; the import refuses above {tol:e}).\n\

@@ -117,3 +117,36 @@ fn generated_colliders_cover_the_chain() {
         }
     }
 }
+
+/// The arms added for issue 16 (three imported from URDF, three from published DH tables):
+/// each loads with its collision model (generated boxes, a stored reduced pair list), and
+/// together they cover 4 to 7 joints and prismatic joints.
+#[test]
+fn added_arms_load_with_generated_colliders_and_stored_pairs() {
+    let arms = [
+        ("kuka_iiwa", 7, 0),
+        ("franka_panda", 7, 0),
+        ("xarm6", 6, 0),
+        ("stanford_arm", 6, 1),
+        ("cobra600", 4, 1),
+        ("kuka_kr5", 6, 0),
+    ];
+    for (name, dof, prismatic) in arms {
+        let path = common::robot_path(name);
+        let (robot, model) =
+            CollisionModel::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert_eq!(robot.dof(), dof, "{name}");
+        let p = robot
+            .joints()
+            .iter()
+            .filter(|j| j.kind == armgym_kinematics::JointKind::Prismatic)
+            .count();
+        assert_eq!(p, prismatic, "{name}");
+        assert!(
+            matches!(model.collider_source, ColliderSource::Generated { .. }),
+            "{name}"
+        );
+        assert_eq!(model.colliders.len(), dof + 1, "{name}");
+        assert_eq!(model.pair_source, PairSource::Stored, "{name}");
+    }
+}

@@ -485,3 +485,43 @@ fn nearly_parallel_axes_are_refused_not_approximated() {
     import_urdf(&ok, Path::new("ok.urdf"), &ImportOptions::default())
         .unwrap_or_else(|e| panic!("{e}"));
 }
+
+/// The robot files committed in robots/ from these URDFs (`armgym urdf import`, README) still
+/// have the URDFs' FK: regenerating them is not needed to trust them.
+#[test]
+fn committed_robot_files_match_their_urdfs() {
+    let robots = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots");
+    for (toml, urdf, base, tip) in [
+        (
+            "kuka_iiwa.toml",
+            "kuka_iiwa_model.urdf",
+            "lbr_iiwa_link_0",
+            "lbr_iiwa_link_7",
+        ),
+        (
+            "franka_panda.toml",
+            "franka_panda.urdf",
+            "panda_link0",
+            "panda_grasptarget",
+        ),
+        ("xarm6.toml", "xarm6_robot.urdf", "world", "link6"),
+    ] {
+        let robot = armgym_kinematics::RobotDocument::load(&robots.join(toml))
+            .unwrap_or_else(|e| panic!("{e}"))
+            .robot;
+        let u = urdf_rs::read_from_string(&read(urdf)).unwrap_or_else(|e| panic!("{e}"));
+        let mut rng = StdRng::seed_from_u64(6);
+        for _ in 0..200 {
+            let q: Vec<f64> = robot
+                .joints()
+                .iter()
+                .map(|j| rng.random_range(j.limits[0]..=j.limits[1]))
+                .collect();
+            let e = max_difference(
+                &fk(&robot, &q).unwrap_or_else(|e| panic!("{e}")),
+                &urdf_truth(&u, base, tip, &q),
+            );
+            assert!(e <= 1e-12, "{toml}: q = {q:?}: {e:e}");
+        }
+    }
+}
