@@ -127,7 +127,8 @@ fn import(args: &ImportArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     };
     let source = format!(
         "Imported by `armgym urdf import` from {file}:\nthe chain from link `{base}` to link \
-         `{tip}`, joints {joints} (fixed joints folded in: {fixed}).\nEach joint is one \
+         `{tip}`: {n} moving joints (each row's comment names its URDF joint);\nfixed joints \
+         folded in: {fixed}.\nEach joint is one \
          modified-DH row computed exactly from the URDF's <origin> and <axis>;\nbase and tool \
          frames hold the rest. FK equals the URDF's to {err:.1e} m (largest difference on 64\n\
          seeded random configurations within the limits; the import refuses above {tol:e}).\n\
@@ -136,7 +137,7 @@ fn import(args: &ImportArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         file = args.urdf.display(),
         base = chain.base,
         tip = chain.tip,
-        joints = names.join(", "),
+        n = names.len(),
         err = imported.max_fk_error,
         tol = IMPORT_TOLERANCE,
     );

@@ -6,6 +6,8 @@ use std::fmt::Write;
 /// A number as TOML: the shortest text that reads back as the same `f64` (Rust's `{:?}`,
 /// always with a `.` or an exponent, so TOML reads a float).
 fn num(v: f64) -> String {
+    // −0 (from rounding) reads as 0 and looks like a sign error.
+    let v = if v == 0.0 { 0.0 } else { v };
     format!("{v:?}")
 }
 
