@@ -134,6 +134,10 @@ pub enum UrdfProblem {
     /// No revolute or prismatic joint between base and tip, or too many.
     #[error("{0}")]
     JointCount(String),
+    /// The converted robot fails the kinematics crate's own validation (its message, naming the
+    /// key).
+    #[error("cannot build the robot: {0}")]
+    Model(String),
     /// The joint cannot be written as a DH row to [`IMPORT_TOLERANCE`].
     #[error("joint `{joint}`: no exact DH row: {why}")]
     NotDh {

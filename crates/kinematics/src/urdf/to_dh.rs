@@ -118,24 +118,24 @@ fn split(c: &Pose, lever: f64) -> Result<Split, String> {
     };
     let (phi, alpha, a, d, delta) = match skew {
         Some((phi, alpha, a, d, delta, error)) if error <= parallel_error => {
-            if error > super::IMPORT_TOLERANCE {
+            if error > IMPORT_TOLERANCE {
                 return Err(format!(
                     "its axis is {s:e} rad from parallel to the previous joint's, so their \
                      common normal lies {:.3e} m away and the row would be off by about \
                      {error:.1e} (tolerance {:e})",
                     d.abs().max(delta.abs()),
-                    super::IMPORT_TOLERANCE
+                    IMPORT_TOLERANCE
                 ));
             }
             (phi, alpha, a, d, delta)
         }
         _ => {
-            if parallel_error > super::IMPORT_TOLERANCE {
+            if parallel_error > IMPORT_TOLERANCE {
                 return Err(format!(
                     "its axis is {s:e} rad from parallel to the previous joint's: too far to \
                      treat as parallel (error {parallel_error:.1e}), too close for the common \
                      normal to be computed exactly (tolerance {:e})",
-                    super::IMPORT_TOLERANCE
+                    IMPORT_TOLERANCE
                 ));
             }
             let (phi, alpha) = parallel();
@@ -171,7 +171,7 @@ fn pose_distance(a: &Pose, b: &Pose) -> f64 {
 /// # Errors
 /// [`UrdfProblem::NotDh`] naming the joint whose axis is too close to parallel to the
 /// previous one's (but not parallel) for an exact row, or (naming the tip link) when the FK
-/// check finds a difference above [`IMPORT_TOLERANCE`]; [`UrdfProblem::JointCount`] when the
+/// check finds a difference above [`IMPORT_TOLERANCE`]; [`UrdfProblem::Model`] when the
 /// robot cannot be built (it names the key).
 pub fn chain_to_robot(chain: &UrdfChain, name: &str) -> Result<(Robot, f64), UrdfProblem> {
     let n = chain.joints.len();
@@ -231,11 +231,11 @@ pub fn chain_to_robot(chain: &UrdfChain, name: &str) -> Result<(Robot, f64), Urd
         })
         .collect();
     let robot = Robot::new(name, Convention::Modified, joints, base, tool)
-        .map_err(|e| UrdfProblem::JointCount(e.to_string()))?;
+        .map_err(|e| UrdfProblem::Model(e.to_string()))?;
 
     let mut worst = 0.0f64;
     let mut check = |q: &[f64]| -> Result<(), UrdfProblem> {
-        let ours = fk(&robot, q).map_err(|e| UrdfProblem::JointCount(e.to_string()))?;
+        let ours = fk(&robot, q).map_err(|e| UrdfProblem::Model(e.to_string()))?;
         worst = worst.max(pose_distance(&ours, &chain_fk(chain, q)));
         Ok(())
     };
@@ -256,7 +256,7 @@ pub fn chain_to_robot(chain: &UrdfChain, name: &str) -> Result<(Robot, f64), Urd
             .collect();
         check(&q)?;
     }
-    if worst > super::IMPORT_TOLERANCE {
+    if worst > IMPORT_TOLERANCE {
         return Err(UrdfProblem::NotDh {
             joint: chain
                 .joints
@@ -265,7 +265,7 @@ pub fn chain_to_robot(chain: &UrdfChain, name: &str) -> Result<(Robot, f64), Urd
                 .unwrap_or_default(),
             why: format!(
                 "the DH table's FK differs from the URDF's by {worst:.1e} (tolerance {:e})",
-                super::IMPORT_TOLERANCE
+                IMPORT_TOLERANCE
             ),
         });
     }
