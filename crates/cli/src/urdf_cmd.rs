@@ -132,8 +132,8 @@ fn import(args: &ImportArgs, out: &mut dyn Write) -> anyhow::Result<()> {
          modified-DH row computed exactly from the URDF's <origin> and <axis>;\nbase and tool \
          frames hold the rest. FK equals the URDF's to {err:.1e} m (largest difference on 64\n\
          seeded random configurations within the limits; the import refuses above {tol:e}).\n\
-         Limits: the URDF's <limit lower upper>. No homes, tasks or colliders: see README,\n\
-         \"Bring your own arm\".",
+         Limits: the URDF's <limit lower upper>. The import writes no homes, tasks or colliders: \
+         see README,\n\"Bring your own arm\".",
         file = args.urdf.display(),
         base = chain.base,
         tip = chain.tip,
