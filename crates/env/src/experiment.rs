@@ -11,12 +11,13 @@
 //! preset = "thesis"
 //! ```
 //!
+//! An optional `[task]` gives the task inline instead (see [`crate::task::INLINE_TASK_KEY`]).
 //! The sections `agent`, `training` and `logging` belong to the agents and are not read here
 //! (they are kept raw in [`Experiment::agent_sections`]); any other top-level key is an error.
 
 use crate::config::EnvConfig;
 use crate::spec::EnvSpec;
-use crate::task::parse_error;
+use crate::task::{load_robot_with_tasks, parse_error, InlineTask, INLINE_TASK_KEY};
 use crate::EnvError;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -30,6 +31,7 @@ struct ExperimentFile {
     robot: RobotSection,
     #[serde(default)]
     environment: EnvConfig,
+    task: Option<toml::Table>,
     agent: Option<toml::Value>,
     training: Option<toml::Value>,
     logging: Option<toml::Value>,
@@ -52,6 +54,9 @@ pub struct Experiment {
     pub environment: EnvConfig,
     /// The `agent`, `training` and `logging` sections as written, for the agents' reader.
     pub agent_sections: toml::Table,
+    /// An inline task (`[task]`, see [`crate::task::INLINE_TASK_KEY`]) used instead of the
+    /// robot file's `[tasks.NAME]`; parsed when the environment is built.
+    pub task: Option<toml::Table>,
 }
 
 impl Experiment {
@@ -101,16 +106,34 @@ impl Experiment {
             robot_file,
             environment: spec.environment,
             agent_sections,
+            task: spec.task,
         })
     }
 
-    /// The environment's definition: the robot file's task `environment.task` with this
-    /// configuration.
+    /// The environment's definition: the inline `[task]` if there is one, else the robot
+    /// file's task `environment.task`, with this configuration.
     ///
     /// # Errors
-    /// As [`EnvSpec::load`].
+    /// As [`EnvSpec::load`] and [`InlineTask::parse`]; [`EnvError::Invalid`] (key `task.name`)
+    /// when the inline task is not the one `environment.task` names.
     pub fn spec(&self) -> Result<EnvSpec, EnvError> {
-        EnvSpec::load(&self.robot_file, self.environment.clone())
+        let Some(table) = &self.task else {
+            return EnvSpec::load(&self.robot_file, self.environment.clone());
+        };
+        let (robot, mut model, _) = load_robot_with_tasks(&self.robot_file)?;
+        let inline = InlineTask::parse(&robot, &self.file, table)?;
+        if inline.task.name != self.environment.task {
+            return Err(EnvError::Invalid {
+                file: self.file.clone(),
+                key: format!("{INLINE_TASK_KEY}.name"),
+                expected: format!(
+                    "the task named by environment.task (\"{}\"), got \"{}\"",
+                    self.environment.task, inline.task.name
+                ),
+            });
+        }
+        inline.apply_pairs(&mut model, &self.file)?;
+        EnvSpec::new(robot, model, inline.task, self.environment.clone())
     }
 }
 

@@ -45,12 +45,15 @@
 //! - [`EnvSnapshot`]: one copy's state as data ([`VecEnv::snapshot`], [`VecEnv::restore`]),
 //!   for checkpoints that continue running episodes exactly.
 //! - [`policy`]: the proportional controller and random actions.
+//! - [`derive`]: tasks derived from the arm alone (home, boxes, E2 obstacle), verified by
+//!   stepping this environment.
 //! - [`stdio`]: one environment served over a line protocol to another process.
 //! - [`write_atomic`]: the workspace's one atomic file write (checkpoints, outputs).
 
 #![warn(missing_docs)]
 
 pub mod config;
+pub mod derive;
 mod env;
 mod error;
 pub mod experiment;
@@ -69,7 +72,7 @@ pub use experiment::Experiment;
 pub use files::write_atomic;
 pub use snapshot::{EnvSnapshot, StreamState};
 pub use spec::EnvSpec;
-pub use task::{load_robot_with_tasks, Task};
+pub use task::{load_robot_with_tasks, InlineTask, Task};
 pub use vec_env::{StepBatch, StepOut, VecEnv, CHUNK};
 
 /// The rayon version [`VecEnv`] steps on, for building a pool of a chosen size

@@ -111,7 +111,7 @@ impl Task {
             target,
             obstacle,
         };
-        task.validate(robot, file)?;
+        task.validate(robot, file, &format!("tasks.{name}"))?;
         Ok(task)
     }
 
@@ -186,9 +186,8 @@ impl Task {
         })
     }
 
-    fn validate(&self, robot: &Robot, file: &Path) -> Result<(), EnvError> {
-        let name = &self.name;
-        let key = |k: &str| format!("tasks.{name}.{k}");
+    fn validate(&self, robot: &Robot, file: &Path, prefix: &str) -> Result<(), EnvError> {
+        let key = |k: &str| format!("{prefix}.{k}");
         if !robot.within_limits(&self.home) {
             return Err(invalid(
                 file,
@@ -223,7 +222,7 @@ impl Task {
                 file,
                 key("target"),
                 format!(
-                    "a box inside tasks.{name}.search (x {:.4}..{:.4}, y {:.4}..{:.4}, z {:.4}..{:.4})",
+                    "a box inside {prefix}.search (x {:.4}..{:.4}, y {:.4}..{:.4}, z {:.4}..{:.4})",
                     self.search.min[0],
                     self.search.max[0],
                     self.search.min[1],
@@ -239,7 +238,7 @@ impl Task {
                 file,
                 key("home"),
                 format!(
-                    "a home whose end-effector lies in tasks.{name}.search, got ({:.4}, {:.4}, {:.4})",
+                    "a home whose end-effector lies in {prefix}.search, got ({:.4}, {:.4}, {:.4})",
                     p[0], p[1], p[2]
                 ),
             ));
@@ -292,6 +291,39 @@ fn task_of_spec(robot: &Robot, file: &Path, name: &str, spec: TaskSpec) -> Resul
             ),
         ));
     };
+    let parts = TaskParts {
+        search: spec.search,
+        target: spec.target,
+        obstacle: spec.obstacle,
+    };
+    build_task(
+        robot,
+        file,
+        &format!("tasks.{name}"),
+        name,
+        spec.home,
+        home,
+        parts,
+    )
+}
+
+struct TaskParts {
+    search: BoxSpec,
+    target: BoxSpec,
+    obstacle: Option<ObstacleSpec>,
+}
+
+/// A task from its parts; `prefix` names its table in messages (`tasks.e1`, `task`).
+fn build_task(
+    robot: &Robot,
+    file: &Path,
+    prefix: &str,
+    name: &str,
+    home_name: String,
+    home: JointVector,
+    spec: TaskParts,
+) -> Result<Task, EnvError> {
+    let key = |k: &str| format!("{prefix}.{k}");
     let finite = |v: &[f64; 3]| v.iter().all(|x| x.is_finite());
     let boxed = |k: &str, b: &BoxSpec| -> Result<Aabb, EnvError> {
         if !finite(&b.center) {
@@ -364,13 +396,13 @@ fn task_of_spec(robot: &Robot, file: &Path, name: &str, spec: TaskSpec) -> Resul
     };
     let task = Task {
         name: name.to_string(),
-        home_name: spec.home,
+        home_name,
         home,
         search,
         target,
         obstacle,
     };
-    task.validate(robot, file)?;
+    task.validate(robot, file, prefix)?;
     Ok(task)
 }
 
@@ -425,4 +457,119 @@ pub fn load_robot_with_tasks(path: &Path) -> Result<(Robot, CollisionModel, Vec<
     let tasks = Task::all_from_document(&doc)?;
     doc.deny_rest(&["colliders", "collision", TASKS_KEY])?;
     Ok((doc.robot, model, tasks))
+}
+
+/// Top-level key of an experiment file holding a task inline (`[task]`), instead of naming
+/// one of the robot file's: what `armgym train` records in a run's `config.toml` when it
+/// derived the task (the robot file had none).
+///
+/// ```toml
+/// [task]
+/// name = "e1"                                   # must equal environment.task
+/// home = [0.1, -1.2, 1.3, -1.7, -1.6, 0.0]      # joint values [rad or m]
+/// search = { center = [0.3, 0.0, 0.2], size = [0.4, 0.4, 0.4] }
+/// target = { center = [0.3, 0.0, 0.15], size = [0.2, 0.2, 0.2] }
+/// obstacle = { center = [0.3, 0.1, 0.2], radius = 0.02 }   # optional
+/// pairs = [[0, 3], [0, 4]]                      # optional: self-collision pairs replacing
+///                                               # the robot file's list
+/// source = "how it was derived"                 # optional
+/// ```
+pub const INLINE_TASK_KEY: &str = "task";
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct InlineSpec {
+    name: String,
+    home: Vec<f64>,
+    search: BoxSpec,
+    target: BoxSpec,
+    obstacle: Option<ObstacleSpec>,
+    pairs: Option<Vec<[i64; 2]>>,
+    #[allow(dead_code)]
+    source: Option<String>,
+}
+
+/// A task given inline in an experiment file ([`INLINE_TASK_KEY`]), with the self-collision
+/// pair list it was derived with, if it carries one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InlineTask {
+    /// The task (home name empty: its joints are given inline).
+    pub task: Task,
+    /// Pairs replacing the collision model's, each `[i, j]`, `i < j`.
+    pub pairs: Option<Vec<[u16; 2]>>,
+}
+
+impl InlineTask {
+    /// Parses an inline task table read from experiment `file` for `robot`.
+    ///
+    /// # Errors
+    /// [`EnvError::Parse`] for an unknown, missing or mistyped key (`task.…`);
+    /// [`EnvError::Invalid`] naming the key for a home of the wrong length or outside the
+    /// limits, or a box or obstacle as [`Task::all_from_document`] rejects it.
+    pub fn parse(robot: &Robot, file: &Path, table: &toml::Table) -> Result<InlineTask, EnvError> {
+        let spec: InlineSpec =
+            toml::Value::Table(table.clone())
+                .try_into()
+                .map_err(|e: toml::de::Error| EnvError::Parse {
+                    file: file.to_path_buf(),
+                    message: format!("key `{INLINE_TASK_KEY}`: {}", e.to_string().trim_end()),
+                })?;
+        let prefix = INLINE_TASK_KEY;
+        let home = JointVector::from_slice(&spec.home)
+            .filter(|h| h.len() == robot.dof() && h.iter().all(|v| v.is_finite()))
+            .ok_or_else(|| {
+                invalid(
+                    file,
+                    format!("{prefix}.home"),
+                    format!(
+                        "{} finite joint values, got {:?}",
+                        robot.dof(),
+                        spec.home.as_slice()
+                    ),
+                )
+            })?;
+        let parts = TaskParts {
+            search: spec.search,
+            target: spec.target,
+            obstacle: spec.obstacle,
+        };
+        let task = build_task(robot, file, prefix, &spec.name, String::new(), home, parts)?;
+        let pairs = spec.pairs.map(|list| {
+            list.into_iter()
+                .map(|[i, j]| {
+                    let f = |v: i64| u16::try_from(v).unwrap_or(u16::MAX);
+                    [f(i.min(j)), f(i.max(j))]
+                })
+                .collect()
+        });
+        Ok(InlineTask { task, pairs })
+    }
+
+    /// Replaces `model`'s pair list by this task's, if it has one.
+    ///
+    /// # Errors
+    /// [`EnvError::Invalid`] (key `task.pairs[k]`) for a pair out of range or within the
+    /// model's neighbour offset.
+    pub fn apply_pairs(&self, model: &mut CollisionModel, file: &Path) -> Result<(), EnvError> {
+        let Some(pairs) = &self.pairs else {
+            return Ok(());
+        };
+        let n = model.len();
+        for (k, &[i, j]) in pairs.iter().enumerate() {
+            let (i, j) = (usize::from(i), usize::from(j));
+            if !(i < j && j < n && j - i > model.offset) {
+                return Err(invalid(
+                    file,
+                    format!("{INLINE_TASK_KEY}.pairs[{k}]"),
+                    format!(
+                        "two collider indices in 0..{n} with j - i > offset = {}, got [{i}, {j}]",
+                        model.offset
+                    ),
+                ));
+            }
+        }
+        model.pairs = pairs.clone();
+        model.pair_source = armgym_collision::PairSource::Stored;
+        Ok(())
+    }
 }

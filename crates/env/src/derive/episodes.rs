@@ -1,0 +1,103 @@
+//! The episodes every derivation check runs: the environment's own stepping ([`Env`], informed
+//! IK per step, the home's orientation held) driven by the proportional controller from the
+//! home straight to a target, or through via-points first.
+
+use crate::policy::proportional;
+use crate::{EndReason, Env, EnvSpec};
+use armgym_kinematics::{jacobian, singularity};
+use nalgebra::Vector3;
+use rayon::prelude::*;
+use std::sync::Arc;
+
+/// A via-point counts as passed when the end-effector is this close to it [m] (the controller
+/// commands it exactly once within a step, and the solver converges far below this).
+const VIA_TOLERANCE: f64 = 1e-4;
+
+/// How one episode ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathOutcome {
+    /// The end-effector came within the success distance of the target.
+    pub reached: bool,
+    /// Why it ended otherwise (`None` when reached).
+    pub failure: Option<EndReason>,
+    /// Smallest singular value of the Jacobian over the configurations the episode visited
+    /// (the home excluded).
+    pub min_singular_value: f64,
+    /// Steps taken.
+    pub steps: u32,
+}
+
+/// One episode from the home towards `goal`, passing `via` in order first.
+pub fn run_path(spec: &Arc<EnvSpec>, via: &[Vector3<f64>], goal: &Vector3<f64>) -> PathOutcome {
+    let mut env = Env::new(spec.clone(), 0, 0);
+    env.reset_with_target([goal.x, goal.y, goal.z]);
+    let robot = spec.robot();
+    let step_size = spec.config().step_size;
+    let mut next = 0usize;
+    let mut min_sv = f64::INFINITY;
+    loop {
+        let p = Vector3::from(env.position());
+        while next < via.len() && (p - via[next]).norm() < VIA_TOLERANCE {
+            next += 1;
+        }
+        let a = if next < via.len() {
+            let d = (via[next] - p) / step_size;
+            [
+                d.x.clamp(-1.0, 1.0) as f32,
+                d.y.clamp(-1.0, 1.0) as f32,
+                d.z.clamp(-1.0, 1.0) as f32,
+            ]
+        } else {
+            proportional(spec, &env.observation())
+        };
+        let s = env.step(a);
+        if let Ok(j) = jacobian(robot, env.joints()) {
+            let sv = singularity(robot, &j).min_singular_value;
+            if sv.is_finite() {
+                min_sv = min_sv.min(sv);
+            } else {
+                min_sv = 0.0;
+            }
+        }
+        // Passing close to the target on the way to a via-point is a success too.
+        if s.terminated || s.info.is_success {
+            return PathOutcome {
+                reached: true,
+                failure: None,
+                min_singular_value: min_sv,
+                steps: s.info.episode_length,
+            };
+        }
+        if s.truncated {
+            return PathOutcome {
+                reached: false,
+                failure: s.info.truncation,
+                min_singular_value: min_sv,
+                steps: s.info.episode_length,
+            };
+        }
+    }
+}
+
+/// Straight episodes to every goal, in parallel, results in input order.
+pub fn straight_batch(spec: &Arc<EnvSpec>, goals: &[Vector3<f64>]) -> Vec<PathOutcome> {
+    goals.par_iter().map(|g| run_path(spec, &[], g)).collect()
+}
+
+/// The most frequent failure of a batch, as `name (count of total)`.
+pub fn dominant_failure(outcomes: &[PathOutcome]) -> String {
+    let mut counts = [0usize; EndReason::ALL.len()];
+    for o in outcomes {
+        if let Some(f) = o.failure {
+            counts[f as usize] += 1;
+        }
+    }
+    match counts.iter().enumerate().max_by_key(|(_, c)| **c) {
+        Some((i, &c)) if c > 0 => format!(
+            "most probes ended by {} ({c} of {})",
+            EndReason::ALL[i].name(),
+            outcomes.len()
+        ),
+        _ => "every probe was reached".to_string(),
+    }
+}

@@ -1,0 +1,161 @@
+//! The derived sections as text: robot-file TOML (`[homes]`, `[collision]`, `[tasks.NAME]`)
+//! and an experiment's inline `[task]` table (what `armgym train` records in a run's
+//! `config.toml` when it derived the task).
+//!
+//! Boxes are written as centre and size with Rust's shortest round-trip formatting, and the
+//! derived boxes are already the [`Aabb::from_center_size`] of those numbers
+//! ([`canonical_box`]), so reading the text back gives exactly the derived task.
+
+use super::{Derivation, DerivedTask, DERIVED_HOME};
+use armgym_collision::{Aabb, Obstacle};
+use nalgebra::Vector3;
+use std::fmt::Write;
+
+/// Resolution the derived boxes, sphere and radius are rounded to [m].
+pub const RESOLUTION: f64 = 1e-4;
+
+/// `b` with its faces rounded to [`RESOLUTION`] (inwards when `inward`, else outwards), as
+/// the box of its centre and size: what reading it back from TOML gives.
+pub fn canonical_box(b: &Aabb, inward: bool) -> Aabb {
+    let (lo, hi): (fn(f64) -> f64, fn(f64) -> f64) = if inward {
+        (f64::ceil, f64::floor)
+    } else {
+        (f64::floor, f64::ceil)
+    };
+    let min = b.min.map(|v| lo(v / RESOLUTION) * RESOLUTION);
+    let mut max = b.max.map(|v| hi(v / RESOLUTION) * RESOLUTION);
+    for i in 0..3 {
+        max[i] = max[i].max(min[i]);
+    }
+    Aabb::from_center_size((min + max) * 0.5, max - min)
+}
+
+/// `v` rounded to [`RESOLUTION`].
+pub fn round(v: f64) -> f64 {
+    (v / RESOLUTION).round() * RESOLUTION
+}
+
+fn vec3(v: &Vector3<f64>) -> String {
+    format!("[{:?}, {:?}, {:?}]", v.x, v.y, v.z)
+}
+
+fn boxed(b: &Aabb) -> String {
+    format!(
+        "{{ center = {}, size = {} }}",
+        vec3(&b.center()),
+        vec3(&(b.max - b.min))
+    )
+}
+
+fn obstacle(o: &Obstacle) -> String {
+    match o {
+        Obstacle::Sphere { center, radius } => {
+            format!("{{ center = {}, radius = {radius:?} }}", vec3(center))
+        }
+        Obstacle::Box(b) => boxed(b),
+    }
+}
+
+fn list(q: &[f64]) -> String {
+    let items: Vec<String> = q.iter().map(|v| format!("{v:?}")).collect();
+    format!("[{}]", items.join(", "))
+}
+
+fn pairs(p: &[[u16; 2]]) -> String {
+    let items: Vec<String> = p.iter().map(|[i, j]| format!("[{i}, {j}]")).collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// A one-line provenance of a derived task: the command (`command`, e.g. `armgym task derive
+/// --seed 0 --samples 1000`) and its figures.
+pub fn task_source(command: &str, t: &DerivedTask) -> String {
+    let s = &t.summary;
+    let mut out = format!(
+        "derived by `{command}`: straight-line controller reaches {:.1} % of {} random targets",
+        100.0 * s.straight_success,
+        s.samples
+    );
+    if let (Some(h), Some(d)) = (s.obstacle_hit_share, s.detour_success) {
+        let _ = write!(
+            out,
+            "; the obstacle blocks {:.1} % of the straight paths, a detour through one \
+             via-point reaches {:.1} %",
+            100.0 * h,
+            100.0 * d
+        );
+    }
+    out
+}
+
+/// The robot-file sections of a derivation: `[homes] derived`, `[collision]` when the pair
+/// list was derived, and each `[tasks.NAME]`, with `source` keys saying how.
+pub fn robot_toml(d: &Derivation, command: &str) -> String {
+    let mut out = String::new();
+    let h = &d.home;
+    let _ = writeln!(
+        out,
+        "[homes]\n# derived: tool along {} ({:.2} deg off), manipulability {:.4}, sigma_min {:.4}, \
+         limit margin {:.2} of the range\n{DERIVED_HOME} = {}\n",
+        h.tool_direction,
+        h.tool_angle_deg,
+        h.manipulability,
+        h.min_singular_value,
+        h.limit_margin,
+        list(&h.q)
+    );
+    if let Some(p) = &d.pairs {
+        let _ = writeln!(
+            out,
+            "[collision]\noffset = {}\npairs = {}\nsource = \"pairs: derived by `{command}` ({} \
+             random configurations; pairs overlapping in some but not all of them)\"\n",
+            d.model.offset,
+            pairs(&p.pairs),
+            p.samples
+        );
+    }
+    for t in d.tasks() {
+        let task = &t.task;
+        let _ = writeln!(out, "[tasks.{}]", task.name);
+        let _ = writeln!(out, "home = \"{DERIVED_HOME}\"");
+        let _ = writeln!(out, "search = {}", boxed(&task.search));
+        let _ = writeln!(out, "target = {}", boxed(&task.target));
+        if let Some(o) = &task.obstacle {
+            let _ = writeln!(out, "obstacle = {}", obstacle(o));
+        }
+        let _ = writeln!(
+            out,
+            "source = {}\n",
+            toml::Value::String(task_source(command, t))
+        );
+    }
+    out
+}
+
+/// The inline `[task]` table of an experiment for task `name` of a derivation (`None` when it
+/// was not derived): the home's joint values, the boxes, the obstacle, the derived pair list
+/// (when the robot file has none) and the provenance.
+pub fn inline_task(d: &Derivation, name: &str, command: &str) -> Option<toml::Table> {
+    let t = d.tasks().find(|t| t.task.name == name)?;
+    let text = {
+        let task = &t.task;
+        let mut s = format!(
+            "name = \"{name}\"\nhome = {}\nsearch = {}\ntarget = {}\n",
+            list(&task.home),
+            boxed(&task.search),
+            boxed(&task.target)
+        );
+        if let Some(o) = &task.obstacle {
+            let _ = writeln!(s, "obstacle = {}", obstacle(o));
+        }
+        if let Some(p) = &d.pairs {
+            let _ = writeln!(s, "pairs = {}", pairs(&p.pairs));
+        }
+        let _ = writeln!(
+            s,
+            "source = {}",
+            toml::Value::String(task_source(command, t))
+        );
+        s
+    };
+    toml::from_str(&text).ok()
+}
