@@ -23,6 +23,7 @@ mod predict_cmd;
 mod report_cmd;
 mod rollout_cmd;
 mod sweep_cmd;
+mod task_cmd;
 mod train_cmd;
 mod urdf_cmd;
 mod workspace_cmd;
@@ -54,6 +55,11 @@ enum Command {
     Collision {
         #[command(subcommand)]
         what: collision_cmd::CollisionCommand,
+    },
+    /// Reach-task tools: `task derive` derives E1/E2 tasks from the arm alone.
+    Task {
+        #[command(subcommand)]
+        what: task_cmd::TaskCommand,
     },
     /// Self-collision, obstacle and singularity flags (CSV) per configuration (CSV).
     Check(check_cmd::CheckArgs),
@@ -125,6 +131,7 @@ fn main() -> ExitCode {
         } => bench_train::run(args, &mut out),
         Command::Rollout(args) => rollout_cmd::run(args, &mut out),
         Command::Collision { what } => collision_cmd::run(what, &mut out),
+        Command::Task { what } => task_cmd::run(what, &mut out),
         Command::Check(args) => check_cmd::run(args, &mut out),
         Command::Train(args) => train_cmd::run(args, &mut out),
         Command::Eval(args) => eval_cmd::run(args, &mut out),

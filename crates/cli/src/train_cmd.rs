@@ -4,6 +4,8 @@
 //! thesis's training summary as JSON.
 
 use crate::error::InputError;
+use crate::task_cmd;
+use armgym_env::derive::{output, TaskChoice};
 use armgym_rl::run::{self, RunError};
 use armgym_rl::schema::apply_override;
 use std::io::Write;
@@ -62,6 +64,61 @@ pub(crate) fn run_error(e: RunError) -> anyhow::Error {
     }
 }
 
+/// The inline task to train on when the robot file lacks the experiment's task (`e1` or
+/// `e2`): derived as `armgym task derive` does with the experiment's environment settings
+/// (seed 0, 1 000 verification targets), said on stderr, and returned for the run's
+/// `config.toml`. `None` when the experiment has an inline task or the file has the task.
+fn derive_missing_task(resolved: &run::Resolved) -> anyhow::Result<Option<toml::Table>> {
+    let e = &resolved.experiment;
+    if e.task.is_some() {
+        return Ok(None);
+    }
+    let name = e.environment.task.as_str();
+    let (_, _, tasks) =
+        armgym_env::load_robot_with_tasks(&e.robot_file).map_err(|err| input(err.to_string()))?;
+    if tasks.iter().any(|t| t.name == name) {
+        return Ok(None);
+    }
+    let (choice, arg) = match name {
+        "e1" => (TaskChoice::E1, "e1"),
+        "e2" => (TaskChoice::E2, "e2"),
+        other => {
+            return Err(input(format!(
+                "{}: no task `{other}` (key `tasks.{other}`), and only `e1` and `e2` can be                  derived",
+                e.robot_file.display()
+            )))
+        }
+    };
+    let (seed, samples) = (0, 1000);
+    eprintln!(
+        "armgym train: {} has no task `{name}`: deriving it (`{}`) …",
+        e.robot_file.display(),
+        task_cmd::derive_command(&e.robot_file, arg, seed, samples)
+    );
+    let d = task_cmd::derive_file(&e.robot_file, choice, seed, samples, e.environment.clone())?;
+    let command = task_cmd::derive_command(&e.robot_file, arg, seed, samples);
+    let table = output::inline_task(&d, name, &command)
+        .ok_or_else(|| anyhow::anyhow!("the derivation returned no task `{name}`"))?;
+    if let Some(t) = d.tasks().find(|t| t.task.name == name) {
+        let s = &t.summary;
+        eprintln!(
+            "armgym train: derived task `{name}`: home {:?}, target box centre {:?} size {:?},              straight-line success {:.3} on {} targets{}; recorded as [task] in the run's              config.toml",
+            d.home.q,
+            s.target[0],
+            s.target[1],
+            s.straight_success,
+            s.samples,
+            match (s.obstacle, s.detour_success) {
+                (Some((c, r)), Some(ds)) => format!(
+                    ", obstacle centre {c:?} radius {r}, detour success {ds:.3}"
+                ),
+                _ => String::new(),
+            }
+        );
+    }
+    Ok(Some(table))
+}
+
 /// Runs the command.
 pub fn run(args: &TrainArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let (mut doc, file, name, run_dir): (toml::Table, PathBuf, String, Option<PathBuf>) =
@@ -89,7 +146,13 @@ pub fn run(args: &TrainArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     if let Some(steps) = args.steps {
         apply_override(&mut doc, &format!("training.total_timesteps={steps}")).map_err(input)?;
     }
-    let resolved = run::resolve(doc, &file).map_err(input)?;
+    let mut resolved = run::resolve(doc.clone(), &file).map_err(input)?;
+    if args.resume.is_none() {
+        if let Some(task) = derive_missing_task(&resolved)? {
+            doc.insert("task".into(), toml::Value::Table(task));
+            resolved = run::resolve(doc, &file).map_err(input)?;
+        }
+    }
     let run_dir = run_dir.unwrap_or_else(|| {
         let secs = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)

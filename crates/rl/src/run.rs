@@ -97,6 +97,11 @@ fn explicit_document(
     );
     let mut doc = toml::Table::new();
     doc.insert("robot".into(), toml::Value::Table(robot));
+    // An inline task (one `armgym train` derived for a robot file without it) travels with
+    // the run, so that `config.toml` rebuilds the same environment.
+    if let Some(task) = &experiment.task {
+        doc.insert("task".into(), toml::Value::Table(task.clone()));
+    }
     doc.insert(
         "environment".into(),
         toml::Value::Table(table(&experiment.environment.explicit())?),
