@@ -143,9 +143,15 @@ fn derive(args: &DeriveArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         "pairs": d.pairs,
         "grid_reachable_share": d.grid_reachable_share,
         "tasks": tasks,
+        "e2_error": d.e2_error,
         "written": written,
     });
     writeln!(out, "{}", serde_json::to_string(&summary)?)?;
+    if let Some(e) = &d.e2_error {
+        out.flush()?;
+        let done = if written { "written" } else { "printed" };
+        return Err(InputError(format!("{e} (E1 was derived and {done})")).into());
+    }
     Ok(())
 }
 

@@ -28,6 +28,10 @@ pub const DIRECTIONS: [(&str, [f64; 3]); 6] = [
 /// Largest angle between the tool's z axis and the chosen direction for a candidate [deg].
 pub const MAX_TOOL_ANGLE_DEG: f64 = 30.0;
 
+/// A home's end-effector lies at least this share of the reach in front of the base (world
+/// +x) when any candidate does.
+pub const FRONT: f64 = 0.2;
+
 /// Share of each joint's range kept clear at both ends when drawing homes.
 pub const LIMIT_MARGIN: f64 = 0.15;
 
@@ -91,8 +95,8 @@ struct Sample {
 /// Up to `options.home_candidates` homes, best first: configurations drawn uniformly inside
 /// the limits less [`LIMIT_MARGIN`] of each range, free of self-collision, with the
 /// end-effector at least a tenth of the reach above the floor, the tool within
-/// [`MAX_TOOL_ANGLE_DEG`] of the first [`DIRECTIONS`] entry any of them reaches, ranked by
-/// manipulability, at least 15 % of the reach apart from each other. Each is then turned to
+/// [`MAX_TOOL_ANGLE_DEG`] of the first [`DIRECTIONS`] entry any of them reaches, in front of
+/// the base by [`FRONT`] of the reach when any is, ranked by manipulability, at least 15 % of the reach apart from each other. Each is then turned to
 /// point exactly along the direction by the environment's solver where it can be (keeping its
 /// position), else kept as drawn.
 ///
@@ -193,6 +197,13 @@ pub fn home_candidates<R: Rng + ?Sized>(
             "every configuration pointing the tool along {} is within σ_min {} of a singularity",
             DIRECTIONS[direction].0, options.min_singular_value
         )));
+    }
+    // In front of the base (world +x, where the thesis's arms all work) when any candidate
+    // is: a home behind the arm or beside its base is legal but not what a cell looks like.
+    let base = robot.base().translation.vector;
+    let in_front = |s: &Sample| s.pose.translation.vector.x - base.x >= FRONT * reach;
+    if along.iter().any(|s| in_front(s)) {
+        along.retain(|s| in_front(s));
     }
     along.sort_by(|a, b| b.manipulability.total_cmp(&a.manipulability));
     let ik = options.config.ik.options();

@@ -271,6 +271,9 @@ pub struct Derivation {
     pub e1: Option<DerivedTask>,
     /// E2, when asked for.
     pub e2: Option<DerivedTask>,
+    /// Why E2 was not derived when both tasks were asked for (E1 is still returned); with
+    /// [`TaskChoice::E2`] alone the failure is the error.
+    pub e2_error: Option<String>,
 }
 
 impl Derivation {
@@ -349,9 +352,33 @@ pub fn derive_tasks(
         },
         task: e1_task,
     };
+    let grid_reachable_share = tbox.grid_share;
+    let want_e1 = matches!(options.tasks, TaskChoice::E1 | TaskChoice::Both);
+    let home_summary = home.summary(robot);
+    let e1_kept = want_e1.then(|| e1.clone());
+    let finish = |e2: Option<DerivedTask>, e2_error: Option<String>| Derivation {
+        file: file_buf.clone(),
+        options: options.clone(),
+        reach,
+        pairs: pairs.clone(),
+        home: home_summary.clone(),
+        grid_reachable_share,
+        e1: e1_kept.clone(),
+        e2,
+        e2_error,
+        model: model.clone(),
+    };
     let e2 = if matches!(options.tasks, TaskChoice::E2 | TaskChoice::Both) {
         let mut sub = ChaCha12Rng::seed_from_u64(options.seed ^ 0x6f62_7374_6163_6c65);
-        let o = obstacle::place_obstacle(robot, &model, &e1.task, file, options, reach, &mut sub)?;
+        let o =
+            match obstacle::place_obstacle(robot, &model, &e1.task, file, options, reach, &mut sub)
+            {
+                Ok(o) => o,
+                Err(e) if options.tasks == TaskChoice::Both => {
+                    return Ok(finish(None, Some(e.to_string())));
+                }
+                Err(e) => return Err(e),
+            };
         let task = o.task;
         Some(DerivedTask {
             summary: TaskSummary {
@@ -373,18 +400,7 @@ pub fn derive_tasks(
     } else {
         None
     };
-    let grid_reachable_share = tbox.grid_share;
-    Ok(Derivation {
-        file: file_buf,
-        options: options.clone(),
-        reach,
-        pairs,
-        home: home.summary(robot),
-        grid_reachable_share,
-        e1: matches!(options.tasks, TaskChoice::E1 | TaskChoice::Both).then_some(e1),
-        e2,
-        model,
-    })
+    Ok(finish(e2, None))
 }
 
 fn check_options(file: &Path, o: &DeriveOptions) -> Result<(), DeriveError> {
@@ -450,4 +466,64 @@ pub fn center_size(b: &Aabb) -> [[f64; 3]; 2] {
 pub fn volume(b: &Aabb) -> f64 {
     let s: Vector3<f64> = b.max - b.min;
     s.x.max(0.0) * s.y.max(0.0) * s.z.max(0.0)
+}
+
+/// The derivation's checks run on any task (e.g. a hand-made one, for comparison).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TaskCheck {
+    /// Random targets drawn in the Target box.
+    pub samples: usize,
+    /// Share the straight-line controller reaches from the home (clear of σ_min).
+    pub straight_success: f64,
+    /// With a spherical obstacle: the share of straight paths ending on it.
+    pub obstacle_hit_share: Option<f64>,
+    /// With a spherical obstacle: the share reached straight or by a detour.
+    pub detour_success: Option<f64>,
+}
+
+/// Runs the straight-line check (and, for a task with a spherical obstacle, the hit share and
+/// the detour check of [`obstacle`]) on `samples` random targets of `task`, seeded.
+///
+/// # Errors
+/// [`DeriveError::Env`] when the environment cannot be built.
+pub fn check_task(
+    robot: &Robot,
+    model: &CollisionModel,
+    task: &Task,
+    options: &DeriveOptions,
+) -> Result<TaskCheck, DeriveError> {
+    let mut rng = ChaCha12Rng::seed_from_u64(options.seed);
+    let reach = arm_reach(robot, &mut rng);
+    let config = target_box::e1_config(options);
+    let spec = std::sync::Arc::new(crate::EnvSpec::new(
+        robot.clone(),
+        model.clone(),
+        task.clone(),
+        config,
+    )?);
+    let goals = target_box::sample_box(&task.target, options.samples, &mut rng);
+    match task.obstacle {
+        Some(armgym_collision::Obstacle::Sphere { center, radius }) => {
+            let p = obstacle::check_all(&spec, &goals, &center, radius, reach, options);
+            Ok(TaskCheck {
+                samples: goals.len(),
+                straight_success: p.straight_success,
+                obstacle_hit_share: Some(p.hit_share),
+                detour_success: Some(p.detour_success),
+            })
+        }
+        _ => {
+            let o = episodes::straight_batch(&spec, &goals);
+            let ok = o
+                .iter()
+                .filter(|o| target_box::passes(o, options.min_singular_value))
+                .count();
+            Ok(TaskCheck {
+                samples: goals.len(),
+                straight_success: ok as f64 / goals.len().max(1) as f64,
+                obstacle_hit_share: None,
+                detour_success: None,
+            })
+        }
+    }
 }

@@ -3,7 +3,7 @@
 //! verified for every target that the straight path does not reach.
 
 use super::episodes::{run_path, straight_batch, PathOutcome};
-use super::output::{canonical_box, round, RESOLUTION};
+use super::output::{canonical_box, round};
 use super::target_box::{e1_config, passes, sample_box};
 use super::{DeriveError, DeriveOptions};
 use crate::{EndReason, EnvSpec, Task};
@@ -17,17 +17,40 @@ use std::sync::Arc;
 
 /// Targets the radius search runs on (the final figures use all of
 /// [`DeriveOptions::samples`]).
-const SEARCH_TARGETS: usize = 300;
+const SEARCH_TARGETS: usize = 150;
 
-/// Bisection steps of the radius search.
-const BISECTIONS: usize = 12;
+/// Sphere radii tried, as shares of the arm's reach (the thesis's UR3 sphere, 0.015 m, is
+/// about 0.02 of its reach).
+const RADII: [f64; 3] = [0.02, 0.01, 0.03];
+
+/// Offsets of the centre from the line home → E2 box centre, (up, side) as shares of the
+/// reach: off the line, a sphere blocks only the paths on its side.
+const OFFSETS: [(f64, f64); 13] = [
+    (0.0, 0.0),
+    (0.05, 0.0),
+    (-0.05, 0.0),
+    (0.0, 0.05),
+    (0.0, -0.05),
+    (0.1, 0.0),
+    (-0.1, 0.0),
+    (0.0, 0.1),
+    (0.0, -0.1),
+    (0.15, 0.0),
+    (-0.15, 0.0),
+    (0.0, 0.15),
+    (0.0, -0.15),
+];
+
+/// Screened placements given the full check (hit share on every target, detours), nearest
+/// the middle of the hit-share range first.
+const MAX_FULL_CHECKS: usize = 8;
 
 /// Where the sphere's centre lies along the chosen axis, as shares of the way from the home
 /// to the far face of the E1 box, tried in order.
-const CENTRE_SHARES: [f64; 3] = [0.3, 0.25, 0.35];
+const CENTRE_SHARES: [f64; 4] = [0.45, 0.35, 0.25, 0.55];
 
 /// The E2 Target box starts this share of the way from the home to the far face.
-const NEAR_FACE: f64 = 0.5;
+const NEAR_FACE: f64 = 0.6;
 
 /// The placed obstacle and its figures.
 #[derive(Clone, Debug, PartialEq)]
@@ -44,7 +67,7 @@ pub struct PlacedObstacle {
     pub hit_share: f64,
     /// Share of straight paths reaching their target.
     pub straight_success: f64,
-    /// Share of targets reached straight or through one via-point.
+    /// Share of targets reached straight or by a detour (one or two via-points).
     pub detour_success: f64,
     /// Smallest σ_min along the reached paths.
     pub min_singular_value: f64,
@@ -54,14 +77,16 @@ pub struct PlacedObstacle {
 ///
 /// The E2 Target box is the part of the E1 box beyond [`NEAR_FACE`] of the way from the home
 /// along the axis on which the box reaches farthest from it; the Search box and home are
-/// E1's (the thesis uses one Search box for both). The sphere's centre lies on the line from
-/// the home to that box's centre, [`CENTRE_SHARES`] of the way along the axis; its radius is
-/// bisected until the share of straight episodes ending on the obstacle lies in
-/// `options.hit_share`, the home itself clear of it. Then every target that the straight path
-/// does not reach is tried through one via-point beside the sphere (above, below, left, right
-/// and the diagonals, at three distances, inside the Search box). The first centre whose
-/// figures hold on all `options.samples` targets wins: hit share in range, every target
-/// reached.
+/// E1's (the thesis uses one Search box for both). Candidate spheres: centres
+/// [`CENTRE_SHARES`] of the way along that axis on the line from the home to the E2 box's
+/// centre, moved off it by [`OFFSETS`], radii [`RADII`]; each clear of the E2 box by 2 % of
+/// the reach, inside the Search box, the home configuration clear of it. Each is screened by
+/// the share of straight episodes (to [`SEARCH_TARGETS`] of the targets) ending on the
+/// obstacle; those in `options.hit_share`, nearest its middle first, get the full check on
+/// all `options.samples` targets: every target the straight path does not reach is tried
+/// through a via-point beside the sphere (above, below, left, right and the diagonals, at
+/// five distances, inside the Search box), else through that point and one beside the target. The first with its hit share in range and every
+/// target reached wins; failing that, one within 0.05 of the range with every target reached.
 ///
 /// # Errors
 /// [`DeriveError::NoObstacle`] naming why no centre qualified; [`DeriveError::Env`].
@@ -106,112 +131,111 @@ pub fn place_obstacle<R: Rng + ?Sized>(
     let goals = sample_box(&target, options.samples, rng);
     let search_goals = &goals[..goals.len().min(SEARCH_TARGETS)];
     let [lo, hi] = options.hit_share;
+    let mid = 0.5 * (lo + hi);
     let config = e1_config(options);
-    let mut tries = Vec::new();
-    let mut fallback: Option<PlacedObstacle> = None;
+    let build = |center: Vector3<f64>, r: f64| -> Result<Option<Arc<EnvSpec>>, DeriveError> {
+        let obstacle = Obstacle::Sphere { center, radius: r };
+        let task = Task::new(robot, "e2", &e1.home, e1.search, target, Some(obstacle))?;
+        let spec = EnvSpec::new(robot.clone(), model.clone(), task, config.clone())?;
+        // The home must be clear of the obstacle, or no episode starts legally.
+        let mut scratch = CollisionScratch::default();
+        let check = check_configuration(
+            robot,
+            model,
+            spec.obstacles(),
+            &e1.home,
+            spec.ik_options(),
+            &mut scratch,
+        )
+        .map_err(crate::EnvError::from)?;
+        Ok(check.obstacle.is_none().then(|| Arc::new(spec)))
+    };
+    let hit_share = |o: &[PathOutcome]| {
+        o.iter()
+            .filter(|o| o.failure == Some(EndReason::Obstacle))
+            .count() as f64
+            / o.len().max(1) as f64
+    };
+    // Screen every candidate on a subset of the targets.
+    let tc = target.center();
+    let along = (tc[axis] - h[axis]).abs().max(1e-12);
+    let dir = (tc - h).normalize();
+    let mut up = Vector3::z() - dir * dir.z;
+    if up.norm() < 1e-6 {
+        up = Vector3::x() - dir * dir.x;
+    }
+    let up = up.normalize();
+    let side = dir.cross(&up);
+    let mut screened: Vec<(f64, Vector3<f64>, f64)> = Vec::new();
+    let mut candidates = 0usize;
+    let mut hit_range = [f64::INFINITY, f64::NEG_INFINITY];
     for share in CENTRE_SHARES {
-        let tc = target.center();
-        let along = (tc[axis] - h[axis]).abs().max(1e-12);
-        let f = share * span / along;
-        let center = (h + f * (tc - h)).map(round);
-        let r_max = (target.signed_distance(&center) - 0.02 * reach)
-            .min((center - h).norm() - 0.02 * reach);
-        if r_max <= 1e-3 {
-            tries.push(format!(
-                "centre at {share} of the way: no room for a sphere"
-            ));
-            continue;
-        }
-        let build = |r: f64| -> Result<Option<Arc<EnvSpec>>, DeriveError> {
-            let obstacle = Obstacle::Sphere { center, radius: r };
-            let task = Task::new(robot, "e2", &e1.home, e1.search, target, Some(obstacle))?;
-            let spec = EnvSpec::new(robot.clone(), model.clone(), task, config.clone())?;
-            // The home must be clear of the obstacle, or no episode starts legally.
-            let mut scratch = CollisionScratch::default();
-            let check = check_configuration(
-                robot,
-                model,
-                spec.obstacles(),
-                &e1.home,
-                spec.ik_options(),
-                &mut scratch,
-            )
-            .map_err(crate::EnvError::from)?;
-            Ok(check.obstacle.is_none().then(|| Arc::new(spec)))
-        };
-        let hit_share = |o: &[PathOutcome]| {
-            o.iter()
-                .filter(|o| o.failure == Some(EndReason::Obstacle))
-                .count() as f64
-                / o.len().max(1) as f64
-        };
-        // Bisect the radius for a hit share in range (the home clear).
-        let (mut a, mut b) = (1e-3, r_max);
-        let mut found = None;
-        let top = match build(b)? {
-            Some(s) => hit_share(&straight_batch(&s, search_goals)),
-            None => 1.0,
-        };
-        if top < lo {
-            tries.push(format!(
-                "centre at {share} of the way: the largest sphere clear of the targets \
-                 (r = {b:.4} m) blocks only {:.0} % of the straight paths",
-                100.0 * top
-            ));
-            continue;
-        }
-        for _ in 0..BISECTIONS {
-            let r = ((0.5 * (a + b)) / RESOLUTION).floor() * RESOLUTION;
-            let s = match build(r)? {
-                Some(s) => hit_share(&straight_batch(&s, search_goals)),
-                None => 1.0,
-            };
-            if s < lo {
-                a = r;
-            } else if s > hi {
-                b = r;
-            } else {
-                found = Some(r);
-                break;
+        let base = h + (share * span / along) * (tc - h);
+        for radius in RADII.map(|k| round(k * reach)) {
+            for (du, ds) in OFFSETS {
+                let center = (base + (du * up + ds * side) * reach).map(round);
+                if target.signed_distance(&center) < radius + 0.02 * reach
+                    || !e1.search.contains(&center)
+                {
+                    continue;
+                }
+                let Some(spec) = build(center, radius)? else {
+                    continue;
+                };
+                candidates += 1;
+                let s = hit_share(&straight_batch(&spec, search_goals));
+                hit_range = [hit_range[0].min(s), hit_range[1].max(s)];
+                if (lo..=hi).contains(&s) {
+                    screened.push(((s - mid).abs(), center, radius));
+                }
             }
         }
-        let Some(radius) = found else {
-            tries.push(format!(
-                "centre at {share} of the way: no radius gives a hit share in [{lo}, {hi}]"
-            ));
-            continue;
-        };
-        let Some(spec) = build(radius)? else {
+    }
+    if screened.is_empty() {
+        return Err(no(format!(
+            "none of {candidates} sphere placements between the home and the E2 targets \
+             blocks a share of the straight paths in [{lo}, {hi}] (shares seen: {:.3}..{:.3})",
+            hit_range[0], hit_range[1]
+        )));
+    }
+    // Nearest the middle of the range first (ties keep the screening order).
+    screened.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut tries = Vec::new();
+    let mut fallback: Option<PlacedObstacle> = None;
+    for (_, center, radius) in screened.into_iter().take(MAX_FULL_CHECKS) {
+        let Some(spec) = build(center, radius)? else {
             continue;
         };
         let placed = check_all(&spec, &goals, &center, radius, reach, options);
-        let placed = PlacedObstacle {
-            task: spec.task().clone(),
-            ..placed
-        };
         let in_range = (lo..=hi).contains(&placed.hit_share);
         if placed.detour_success >= 1.0 && in_range {
             return Ok(placed);
         }
         tries.push(format!(
-            "centre at {share} of the way, r = {radius:.4} m: hit share {:.3}, detour success \
-             {:.3} on {} targets",
+            "centre {:?}, r = {radius:.4} m: hit share {:.3}, detour success {:.3}",
+            <[f64; 3]>::from(center),
             placed.hit_share,
-            placed.detour_success,
-            goals.len()
+            placed.detour_success
         ));
-        // Near misses of the hit share (the search ran on fewer targets) with every detour
-        // found are kept in case no centre passes exactly.
+        // A near miss of the hit share (the screening ran on fewer targets) with every detour
+        // found is kept in case no placement passes exactly.
         let near = placed.hit_share >= lo - 0.05 && placed.hit_share <= hi + 0.05;
         if placed.detour_success >= 1.0 && near && fallback.is_none() {
             fallback = Some(placed);
         }
     }
-    fallback.ok_or_else(|| no(tries.join("; ")))
+    fallback.ok_or_else(|| {
+        no(format!(
+            "no placement with a hit share in range has a detour for every one of {} \
+             targets: {}",
+            goals.len(),
+            tries.join("; ")
+        ))
+    })
 }
 
 /// Straight episodes to every goal, detours for the failures.
-fn check_all(
+pub(crate) fn check_all(
     spec: &Arc<EnvSpec>,
     goals: &[Vector3<f64>],
     center: &Vector3<f64>,
@@ -258,7 +282,8 @@ fn check_all(
     }
 }
 
-/// The first via-point beside the sphere through which the episode reaches `goal`.
+/// The first detour beside the sphere by which the episode reaches `goal`: one via-point,
+/// else two.
 #[allow(clippy::too_many_arguments)]
 fn detour(
     spec: &Arc<EnvSpec>,
@@ -290,15 +315,24 @@ fn detour(
         (-up + side) * s2,
         (-up - side) * s2,
     ];
-    for k in [0.1, 0.2, 0.3] {
-        for u in &dirs {
-            let v = center + u * (radius + k * reach);
-            if !search.contains(&v) {
-                continue;
-            }
-            let o = run_path(spec, &[v], goal);
-            if passes(&o, min_sv) {
-                return Some(o);
+    // One via-point beside the sphere, then two: beside the sphere and beside the target on
+    // the same side (the last leg approaches the target parallel to the straight path).
+    for two in [false, true] {
+        for k in [0.05, 0.1, 0.2, 0.3, 0.4] {
+            for u in &dirs {
+                let v = center + u * (radius + k * reach);
+                let w = goal + u * (radius + k * reach);
+                if !search.contains(&v) || (two && !search.contains(&w)) {
+                    continue;
+                }
+                let o = if two {
+                    run_path(spec, &[v, w], goal)
+                } else {
+                    run_path(spec, &[v], goal)
+                };
+                if passes(&o, min_sv) {
+                    return Some(o);
+                }
             }
         }
     }

@@ -1,0 +1,161 @@
+//! End-to-end tests of `armgym task derive`: TOML and JSON on stdout, `--write` keeping the
+//! file's comments and reading back, and bad arms as exit code 2 naming the file.
+
+mod common;
+
+use common::{armgym, input_error, path_str as s, robots, temp_dir};
+
+/// A copy of the UR3 file without its tasks and homes: `--write` adds both tasks and the
+/// derived home, keeps the comments, and the file reads back with them; the JSON summary has
+/// the figures the issue asks for; a second `--write` refuses to replace them.
+#[test]
+fn derive_writes_tasks_into_a_copy() {
+    let dir = temp_dir("derive");
+    let src = std::fs::read_to_string(robots().join("ur3.toml")).unwrap();
+    let cut = src.find("[homes]").unwrap();
+    let collision = src.find("# Collision model").unwrap();
+    let tasks = src.find("# Reach tasks").unwrap();
+    // Keep everything but the homes and the tasks (and their comments).
+    let stripped = format!("{}{}", &src[..cut], &src[collision..tasks]);
+    let file = dir.join("ur3.toml");
+    std::fs::write(&file, &stripped).unwrap();
+    let o = armgym(&["task", "derive", s(&file), "--samples", "200", "--write"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(
+        stdout.contains("[tasks.e1]") && stdout.contains("[tasks.e2]"),
+        "{stdout}"
+    );
+    let j: serde_json::Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
+    assert_eq!(j["written"], true);
+    let t = j["tasks"].as_array().unwrap();
+    assert_eq!(t.len(), 2);
+    for key in [
+        "straight_success",
+        "target_volume",
+        "search_volume",
+        "samples",
+        "path_min_singular_value",
+    ] {
+        assert!(t[0].get(key).is_some(), "missing {key}: {j}");
+    }
+    assert_eq!(t[0]["straight_success"], 1.0);
+    assert_eq!(t[1]["detour_success"], 1.0);
+    assert!(j["grid_reachable_share"].as_f64().unwrap() > 0.0);
+    let written = std::fs::read_to_string(&file).unwrap();
+    assert!(written.contains("# Collision model"), "comments kept");
+    let doc: toml::Table = toml::from_str(&written).unwrap();
+    assert!(doc["homes"].get("derived").is_some());
+    assert_eq!(doc["tasks"]["e2"]["home"].as_str(), Some("derived"));
+    // The written file is a valid robot file: rollouts run on it.
+    let again = armgym(&["task", "derive", s(&file), "--samples", "50", "--write"]);
+    input_error(&again, &["ur3.toml", "homes.derived", "--replace"]);
+}
+
+/// An arm that collides with itself everywhere: exit 2, the file and the colliders named.
+#[test]
+fn an_always_colliding_arm_is_bad_input() {
+    let dir = temp_dir("derive-bad");
+    let file = dir.join("stuck.toml");
+    std::fs::write(
+        &file,
+        r#"name = "stuck"
+source = "test"
+convention = "standard"
+[[joints]]
+kind = "revolute"
+theta = 0.0
+a = 0.0
+d = 0.1
+alpha = 1.5707963267948966
+limits = [-3.0, 3.0]
+[[joints]]
+kind = "revolute"
+theta = 0.0
+a = 0.3
+d = 0.0
+alpha = 0.0
+limits = [-3.0, 3.0]
+[[joints]]
+kind = "prismatic"
+theta = 0.0
+a = 0.0
+d = 0.1
+alpha = 0.0
+limits = [0.0, 0.2]
+[[colliders]]
+name = "table"
+frame = "base"
+center = [0.0, 0.0, 0.0]
+size = [5.0, 5.0, 5.0]
+[[colliders]]
+name = "l1"
+frame = 1
+center = [0.0, 0.0, 0.0]
+size = [0.05, 0.05, 0.05]
+[[colliders]]
+name = "l2"
+frame = 2
+center = [0.0, 0.0, 0.0]
+size = [0.05, 0.05, 0.05]
+[[colliders]]
+name = "hand"
+frame = 3
+center = [0.0, 0.0, 0.0]
+size = [0.05, 0.05, 0.05]
+[collision]
+pairs = [[0, 3]]
+"#,
+    )
+    .unwrap();
+    let o = armgym(&["task", "derive", s(&file)]);
+    input_error(&o, &["stuck.toml", "collides with itself", "`table`"]);
+}
+
+/// `armgym train` on a robot file without the task derives it, says so, records it as
+/// `[task]` in the run's `config.toml`, and that configuration rebuilds the environment
+/// (`armgym eval` reads it).
+#[test]
+fn train_derives_a_missing_task_and_records_it() {
+    let dir = temp_dir("derive-train");
+    let src = std::fs::read_to_string(robots().join("ur3.toml")).unwrap();
+    let cut = src.find("[homes]").unwrap();
+    let collision = src.find("# Collision model").unwrap();
+    let tasks = src.find("# Reach tasks").unwrap();
+    let file = dir.join("ur3_bare.toml");
+    std::fs::write(&file, format!("{}{}", &src[..cut], &src[collision..tasks])).unwrap();
+    let run = dir.join("run");
+    let robot = format!("robot.file=\"{}\"", file.display());
+    let mut args = vec![
+        "train",
+        "--steps",
+        "200",
+        "--out",
+        s(&run),
+        "--set",
+        robot.as_str(),
+    ];
+    for set in [
+        "training.eval_every=0",
+        "training.threads=1",
+        "agent.learning_starts=100",
+        "agent.batch_size=32",
+        "agent.net_arch={ hidden = [32, 32], activation = \"relu\" }",
+        "environment.ik.preset=\"fast\"",
+        "logging.tensorboard=false",
+    ] {
+        args.extend(["--set", set]);
+    }
+    let o = armgym(&args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("has no task `e1`: deriving it"), "{err}");
+    assert!(err.contains("recorded as [task]"), "{err}");
+    let config: toml::Table =
+        toml::from_str(&std::fs::read_to_string(run.join("config.toml")).unwrap()).unwrap();
+    let task = config["task"].as_table().expect("[task] recorded");
+    assert_eq!(task["name"].as_str(), Some("e1"));
+    assert_eq!(task["home"].as_array().unwrap().len(), 6);
+    let o = armgym(&["eval", s(&run), "--targets", "5"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
