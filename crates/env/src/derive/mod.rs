@@ -379,7 +379,8 @@ pub fn derive_tasks(
                 }
                 Err(e) => return Err(e),
             };
-        let task = o.task;
+        let mut task = o.task;
+        task.home_name = DERIVED_HOME.to_string();
         Some(DerivedTask {
             summary: TaskSummary {
                 name: "e2".into(),
