@@ -17,13 +17,12 @@ pub const RESOLUTION: f64 = 1e-4;
 /// `b` with its faces rounded to [`RESOLUTION`] (inwards when `inward`, else outwards), as
 /// the box of its centre and size: what reading it back from TOML gives.
 pub fn canonical_box(b: &Aabb, inward: bool) -> Aabb {
-    let (lo, hi): (fn(f64) -> f64, fn(f64) -> f64) = if inward {
-        (f64::ceil, f64::floor)
-    } else {
-        (f64::floor, f64::ceil)
+    let snap = |v: f64, up: bool| {
+        let x = v / RESOLUTION;
+        (if up { x.ceil() } else { x.floor() }) * RESOLUTION
     };
-    let min = b.min.map(|v| lo(v / RESOLUTION) * RESOLUTION);
-    let mut max = b.max.map(|v| hi(v / RESOLUTION) * RESOLUTION);
+    let min = b.min.map(|v| snap(v, inward));
+    let mut max = b.max.map(|v| snap(v, !inward));
     for i in 0..3 {
         max[i] = max[i].max(min[i]);
     }
