@@ -159,3 +159,25 @@ fn train_derives_a_missing_task_and_records_it() {
     let o = armgym(&["eval", s(&run), "--targets", "5"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
+
+/// A 5-joint arm (the UR3 without its last joint) cannot hold one tool orientation while it
+/// moves: exit 2, the file named, no panic.
+#[test]
+fn an_arm_without_a_region_at_one_orientation_is_bad_input() {
+    let dir = temp_dir("derive-five");
+    let src = std::fs::read_to_string(robots().join("ur3.toml")).unwrap();
+    let mut table: toml::Table = toml::from_str(&src).unwrap();
+    for k in ["tasks", "homes", "colliders", "collision"] {
+        table.remove(k);
+    }
+    if let Some(toml::Value::Array(j)) = table.get_mut("joints") {
+        j.pop();
+    }
+    let file = dir.join("five.toml");
+    std::fs::write(&file, toml::to_string(&table).unwrap()).unwrap();
+    let o = armgym(&["task", "derive", s(&file), "--samples", "100"]);
+    input_error(
+        &o,
+        &["five.toml", "no region reachable with one tool orientation"],
+    );
+}
