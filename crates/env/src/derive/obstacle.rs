@@ -85,7 +85,8 @@ pub struct PlacedObstacle {
 /// obstacle; those in `options.hit_share`, nearest its middle first, get the full check on
 /// all `options.samples` targets: every target the straight path does not reach is tried
 /// through a via-point beside the sphere (above, below, left, right and the diagonals, at
-/// five distances, inside the Search box), else through that point and one beside the target. The first with its hit share in range and every
+/// five distances, inside the Search box), else through that point and one beside the target,
+/// else through points off the home and off the target on the same side. The first with its hit share in range and every
 /// target reached wins; failing that, one within 0.05 of the range with every target reached.
 ///
 /// # Errors
@@ -282,8 +283,18 @@ pub(crate) fn check_all(
     }
 }
 
-/// The first detour beside the sphere by which the episode reaches `goal`: one via-point,
-/// else two.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Detour {
+    /// Beside the sphere.
+    One,
+    /// Beside the sphere, then beside the target on the same side.
+    Two,
+    /// Off the home, then off the target on the same side.
+    Lift,
+}
+
+/// The first detour by which the episode reaches `goal`: one via-point beside the sphere,
+/// else that point and one beside the target, else points off the home and off the target.
 #[allow(clippy::too_many_arguments)]
 fn detour(
     spec: &Arc<EnvSpec>,
@@ -317,11 +328,19 @@ fn detour(
     ];
     // One via-point beside the sphere, then two: beside the sphere and beside the target on
     // the same side (the last leg approaches the target parallel to the straight path).
-    for two in [false, true] {
+    // Last, the detour of a pick-and-place move: off the home, across, and onto the target
+    // from the same side.
+    for kind in [Detour::One, Detour::Two, Detour::Lift] {
+        let two = kind != Detour::One;
         for k in [0.05, 0.1, 0.2, 0.3, 0.4] {
             for u in &dirs {
-                let v = center + u * (radius + k * reach);
-                let w = goal + u * (radius + k * reach);
+                let off = u * (radius + k * reach);
+                let v = if kind == Detour::Lift {
+                    home + off
+                } else {
+                    center + off
+                };
+                let w = goal + off;
                 if !search.contains(&v) || (two && !search.contains(&w)) {
                     continue;
                 }
