@@ -1,0 +1,359 @@
+//! The E2 obstacle: a sphere between the home and a part of the E1 Target box, sized so that
+//! it blocks a chosen share of the straight paths, with a detour through one via-point
+//! verified for every target that the straight path does not reach.
+
+use super::episodes::{run_path, straight_batch, PathOutcome};
+use super::output::{canonical_box, round};
+use super::target_box::{e1_config, passes, sample_box};
+use super::{DeriveError, DeriveOptions};
+use crate::{EndReason, EnvSpec, Task};
+use armgym_collision::{check_configuration, Aabb, CollisionModel, CollisionScratch, Obstacle};
+use armgym_kinematics::Robot;
+use nalgebra::Vector3;
+use rand::Rng;
+use rayon::prelude::*;
+use std::path::Path;
+use std::sync::Arc;
+
+/// Targets the radius search runs on (the final figures use all of
+/// [`DeriveOptions::samples`]).
+const SEARCH_TARGETS: usize = 150;
+
+/// Sphere radii tried, as shares of the arm's reach (the thesis's UR3 sphere, 0.015 m, is
+/// about 0.02 of its reach).
+const RADII: [f64; 3] = [0.02, 0.01, 0.03];
+
+/// Offsets of the centre from the line home → E2 box centre, (up, side) as shares of the
+/// reach: off the line, a sphere blocks only the paths on its side.
+const OFFSETS: [(f64, f64); 13] = [
+    (0.0, 0.0),
+    (0.05, 0.0),
+    (-0.05, 0.0),
+    (0.0, 0.05),
+    (0.0, -0.05),
+    (0.1, 0.0),
+    (-0.1, 0.0),
+    (0.0, 0.1),
+    (0.0, -0.1),
+    (0.15, 0.0),
+    (-0.15, 0.0),
+    (0.0, 0.15),
+    (0.0, -0.15),
+];
+
+/// Screened placements given the full check (hit share on every target, detours), nearest
+/// the middle of the hit-share range first.
+const MAX_FULL_CHECKS: usize = 8;
+
+/// Where the sphere's centre lies along the chosen axis, as shares of the way from the home
+/// to the far face of the E1 box, tried in order.
+const CENTRE_SHARES: [f64; 4] = [0.45, 0.35, 0.25, 0.55];
+
+/// The E2 Target box starts this share of the way from the home to the far face.
+const NEAR_FACE: f64 = 0.6;
+
+/// The placed obstacle and its figures.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlacedObstacle {
+    /// The E2 task.
+    pub task: Task,
+    /// Sphere centre [m].
+    pub center: Vector3<f64>,
+    /// Sphere radius [m].
+    pub radius: f64,
+    /// Targets checked.
+    pub targets: usize,
+    /// Share of straight paths ending on the obstacle.
+    pub hit_share: f64,
+    /// Share of straight paths reaching their target.
+    pub straight_success: f64,
+    /// Share of targets reached straight or by a detour (one or two via-points).
+    pub detour_success: f64,
+    /// Smallest σ_min along the reached paths.
+    pub min_singular_value: f64,
+}
+
+/// Places the E2 sphere for the E1 task `e1`.
+///
+/// The E2 Target box is the part of the E1 box beyond [`NEAR_FACE`] of the way from the home
+/// along the axis on which the box reaches farthest from it; the Search box and home are
+/// E1's (the thesis uses one Search box for both). Candidate spheres: centres
+/// [`CENTRE_SHARES`] of the way along that axis on the line from the home to the E2 box's
+/// centre, moved off it by [`OFFSETS`], radii [`RADII`]; each clear of the E2 box by 2 % of
+/// the reach, inside the Search box, the home configuration clear of it. Each is screened by
+/// the share of straight episodes (to [`SEARCH_TARGETS`] of the targets) ending on the
+/// obstacle; those in `options.hit_share`, nearest its middle first, get the full check on
+/// all `options.samples` targets: every target the straight path does not reach is tried
+/// through a via-point beside the sphere (above, below, left, right and the diagonals, at
+/// five distances, inside the Search box), else through that point and one beside the target,
+/// else through points off the home and off the target on the same side. The first with its hit share in range and every
+/// target reached wins; failing that, one within 0.05 of the range with every target reached.
+///
+/// # Errors
+/// [`DeriveError::NoObstacle`] naming why no centre qualified; [`DeriveError::Env`].
+pub fn place_obstacle<R: Rng + ?Sized>(
+    robot: &Robot,
+    model: &CollisionModel,
+    e1: &Task,
+    file: &Path,
+    options: &DeriveOptions,
+    reach: f64,
+    rng: &mut R,
+) -> Result<PlacedObstacle, DeriveError> {
+    let h = e1.home_position(robot);
+    let t = &e1.target;
+    let (axis, sign, span) = (0..3)
+        .flat_map(|a| [(a, 1.0, t.max[a] - h[a]), (a, -1.0, h[a] - t.min[a])])
+        .fold((0, 1.0, f64::NEG_INFINITY), |best, c| {
+            if c.2 > best.2 {
+                c
+            } else {
+                best
+            }
+        });
+    let no = |reason: String| DeriveError::NoObstacle {
+        file: file.to_path_buf(),
+        reason,
+    };
+    if span < 0.05 * reach {
+        return Err(no(format!(
+            "the E1 Target box reaches only {span:.4} m from the home's end-effector, too close \
+             for a sphere between them"
+        )));
+    }
+    let mut target = *t;
+    let near = h[axis] + sign * NEAR_FACE * span;
+    if sign > 0.0 {
+        target.min[axis] = target.min[axis].max(near);
+    } else {
+        target.max[axis] = target.max[axis].min(near);
+    }
+    let target = canonical_box(&target, true);
+    let goals = sample_box(&target, options.samples, rng);
+    let search_goals = &goals[..goals.len().min(SEARCH_TARGETS)];
+    let [lo, hi] = options.hit_share;
+    let mid = 0.5 * (lo + hi);
+    let config = e1_config(options);
+    let build = |center: Vector3<f64>, r: f64| -> Result<Option<Arc<EnvSpec>>, DeriveError> {
+        let obstacle = Obstacle::Sphere { center, radius: r };
+        let task = Task::new(robot, "e2", &e1.home, e1.search, target, Some(obstacle))?;
+        let spec = EnvSpec::new(robot.clone(), model.clone(), task, config.clone())?;
+        // The home must be clear of the obstacle, or no episode starts legally.
+        let mut scratch = CollisionScratch::default();
+        let check = check_configuration(
+            robot,
+            model,
+            spec.obstacles(),
+            &e1.home,
+            spec.ik_options(),
+            &mut scratch,
+        )
+        .map_err(crate::EnvError::from)?;
+        Ok(check.obstacle.is_none().then(|| Arc::new(spec)))
+    };
+    let hit_share = |o: &[PathOutcome]| {
+        o.iter()
+            .filter(|o| o.failure == Some(EndReason::Obstacle))
+            .count() as f64
+            / o.len().max(1) as f64
+    };
+    // Screen every candidate on a subset of the targets.
+    let tc = target.center();
+    let along = (tc[axis] - h[axis]).abs().max(1e-12);
+    let dir = (tc - h).normalize();
+    let mut up = Vector3::z() - dir * dir.z;
+    if up.norm() < 1e-6 {
+        up = Vector3::x() - dir * dir.x;
+    }
+    let up = up.normalize();
+    let side = dir.cross(&up);
+    let mut screened: Vec<(f64, Vector3<f64>, f64)> = Vec::new();
+    let mut candidates = 0usize;
+    let mut hit_range = [f64::INFINITY, f64::NEG_INFINITY];
+    for share in CENTRE_SHARES {
+        let base = h + (share * span / along) * (tc - h);
+        for radius in RADII.map(|k| round(k * reach)) {
+            for (du, ds) in OFFSETS {
+                let center = (base + (du * up + ds * side) * reach).map(round);
+                if target.signed_distance(&center) < radius + 0.02 * reach
+                    || !e1.search.contains(&center)
+                {
+                    continue;
+                }
+                let Some(spec) = build(center, radius)? else {
+                    continue;
+                };
+                candidates += 1;
+                let s = hit_share(&straight_batch(&spec, search_goals));
+                hit_range = [hit_range[0].min(s), hit_range[1].max(s)];
+                if (lo..=hi).contains(&s) {
+                    screened.push(((s - mid).abs(), center, radius));
+                }
+            }
+        }
+    }
+    if screened.is_empty() {
+        return Err(no(format!(
+            "none of {candidates} sphere placements between the home and the E2 targets \
+             blocks a share of the straight paths in [{lo}, {hi}] (shares seen: {:.3}..{:.3})",
+            hit_range[0], hit_range[1]
+        )));
+    }
+    // Nearest the middle of the range first (ties keep the screening order).
+    screened.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut tries = Vec::new();
+    let mut fallback: Option<PlacedObstacle> = None;
+    for (_, center, radius) in screened.into_iter().take(MAX_FULL_CHECKS) {
+        let Some(spec) = build(center, radius)? else {
+            continue;
+        };
+        let placed = check_all(&spec, &goals, &center, radius, reach, options);
+        let in_range = (lo..=hi).contains(&placed.hit_share);
+        if placed.detour_success >= 1.0 && in_range {
+            return Ok(placed);
+        }
+        tries.push(format!(
+            "centre {:?}, r = {radius:.4} m: hit share {:.3}, detour success {:.3}",
+            <[f64; 3]>::from(center),
+            placed.hit_share,
+            placed.detour_success
+        ));
+        // A near miss of the hit share (the screening ran on fewer targets) with every detour
+        // found is kept in case no placement passes exactly.
+        let near = placed.hit_share >= lo - 0.05 && placed.hit_share <= hi + 0.05;
+        if placed.detour_success >= 1.0 && near && fallback.is_none() {
+            fallback = Some(placed);
+        }
+    }
+    fallback.ok_or_else(|| {
+        no(format!(
+            "no placement with a hit share in range has a detour for every one of {} \
+             targets: {}",
+            goals.len(),
+            tries.join("; ")
+        ))
+    })
+}
+
+/// Straight episodes to every goal, detours for the failures.
+pub(crate) fn check_all(
+    spec: &Arc<EnvSpec>,
+    goals: &[Vector3<f64>],
+    center: &Vector3<f64>,
+    radius: f64,
+    reach: f64,
+    options: &DeriveOptions,
+) -> PlacedObstacle {
+    let min_sv = options.min_singular_value;
+    let straight = straight_batch(spec, goals);
+    let hits = straight
+        .iter()
+        .filter(|o| o.failure == Some(EndReason::Obstacle))
+        .count();
+    let straight_ok = straight.iter().filter(|o| passes(o, min_sv)).count();
+    let h = spec.home_position();
+    let search = spec.task().search;
+    let results: Vec<Option<PathOutcome>> = goals
+        .par_iter()
+        .zip(&straight)
+        .map(|(g, o)| {
+            if passes(o, min_sv) {
+                Some(*o)
+            } else {
+                detour(spec, &h, g, center, radius, reach, &search, min_sv)
+            }
+        })
+        .collect();
+    let reached = results.iter().filter(|r| r.is_some()).count();
+    let min_singular_value = results
+        .iter()
+        .flatten()
+        .map(|o| o.min_singular_value)
+        .fold(f64::INFINITY, f64::min);
+    let n = goals.len().max(1) as f64;
+    PlacedObstacle {
+        task: spec.task().clone(),
+        center: *center,
+        radius,
+        targets: goals.len(),
+        hit_share: hits as f64 / n,
+        straight_success: straight_ok as f64 / n,
+        detour_success: reached as f64 / n,
+        min_singular_value,
+    }
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Detour {
+    /// Beside the sphere.
+    One,
+    /// Beside the sphere, then beside the target on the same side.
+    Two,
+    /// Off the home, then off the target on the same side.
+    Lift,
+}
+
+/// The first detour by which the episode reaches `goal`: one via-point beside the sphere,
+/// else that point and one beside the target, else points off the home and off the target.
+#[allow(clippy::too_many_arguments)]
+fn detour(
+    spec: &Arc<EnvSpec>,
+    home: &Vector3<f64>,
+    goal: &Vector3<f64>,
+    center: &Vector3<f64>,
+    radius: f64,
+    reach: f64,
+    search: &Aabb,
+    min_sv: f64,
+) -> Option<PathOutcome> {
+    let d = (goal - home)
+        .try_normalize(1e-12)
+        .unwrap_or_else(Vector3::x);
+    let mut up = Vector3::z() - d * d.z;
+    if up.norm() < 1e-6 {
+        up = Vector3::x() - d * d.x;
+    }
+    let up = up.normalize();
+    let side = d.cross(&up);
+    let s2 = std::f64::consts::FRAC_1_SQRT_2;
+    let dirs = [
+        up,
+        -up,
+        side,
+        -side,
+        (up + side) * s2,
+        (up - side) * s2,
+        (-up + side) * s2,
+        (-up - side) * s2,
+    ];
+    // One via-point beside the sphere, then two: beside the sphere and beside the target on
+    // the same side (the last leg approaches the target parallel to the straight path).
+    // Last, the detour of a pick-and-place move: off the home, across, and onto the target
+    // from the same side.
+    for kind in [Detour::One, Detour::Two, Detour::Lift] {
+        let two = kind != Detour::One;
+        for k in [0.05, 0.1, 0.2, 0.3, 0.4] {
+            for u in &dirs {
+                let off = u * (radius + k * reach);
+                let v = if kind == Detour::Lift {
+                    home + off
+                } else {
+                    center + off
+                };
+                let w = goal + off;
+                if !search.contains(&v) || (two && !search.contains(&w)) {
+                    continue;
+                }
+                let o = if two {
+                    run_path(spec, &[v, w], goal)
+                } else {
+                    run_path(spec, &[v], goal)
+                };
+                if passes(&o, min_sv) {
+                    return Some(o);
+                }
+            }
+        }
+    }
+    None
+}
