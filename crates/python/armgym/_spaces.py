@@ -1,0 +1,38 @@
+"""The spaces of a reach environment."""
+
+from __future__ import annotations
+
+import numpy as np
+from gymnasium import spaces
+
+from ._armgym import ACTION_LEN, GOAL_LEN
+
+
+def observation_space() -> spaces.Dict:
+    """Goal-conditioned ``Dict``: ``observation`` (position, velocity), ``achieved_goal``,
+    ``desired_goal``; float32, unbounded (a failed IK step may leave the Search box, where
+    the positions are still reported)."""
+    box = lambda n: spaces.Box(-np.inf, np.inf, shape=(n,), dtype=np.float32)  # noqa: E731
+    return spaces.Dict(
+        {
+            "observation": box(6),
+            "achieved_goal": box(GOAL_LEN),
+            "desired_goal": box(GOAL_LEN),
+        }
+    )
+
+
+def action_space() -> spaces.Box:
+    """Displacement command per axis in units of ``step_size``, in [-1, 1]."""
+    return spaces.Box(-1.0, 1.0, shape=(ACTION_LEN,), dtype=np.float32)
+
+
+def check_seed(seed) -> int | None:
+    """A Gymnasium seed as the Rust stream's u64 seed."""
+    if seed is None:
+        return None
+    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
+        raise ValueError(f"seed: expected a non-negative integer or None, got {seed!r}")
+    if seed < 0 or seed >= 2**64:
+        raise ValueError(f"seed: expected a non-negative integer below 2**64, got {seed}")
+    return int(seed)
