@@ -8,16 +8,19 @@ from gymnasium import spaces
 from ._armgym import ACTION_LEN, GOAL_LEN
 
 
-def observation_space() -> spaces.Dict:
+def observation_space(description: dict) -> spaces.Dict:
     """Goal-conditioned ``Dict``: ``observation`` (position, velocity), ``achieved_goal``,
-    ``desired_goal``; float32, unbounded (a failed IK step may leave the Search box, where
-    the positions are still reported)."""
-    box = lambda n: spaces.Box(-np.inf, np.inf, shape=(n,), dtype=np.float32)  # noqa: E731
+    ``desired_goal``; float32. The bounds (``description["obs_low"]``, ``["obs_high"]``, from
+    Rust) hold every value the environment can report: positions within the robot's reach of
+    its base or inside the Search box, velocities within twice the reach per step."""
+    low = np.asarray(description["obs_low"], dtype=np.float32)
+    high = np.asarray(description["obs_high"], dtype=np.float32)
+    box = lambda s: spaces.Box(low[s], high[s], dtype=np.float32)  # noqa: E731
     return spaces.Dict(
         {
-            "observation": box(6),
-            "achieved_goal": box(GOAL_LEN),
-            "desired_goal": box(GOAL_LEN),
+            "observation": box(slice(0, 6)),
+            "achieved_goal": box(slice(6, 6 + GOAL_LEN)),
+            "desired_goal": box(slice(6 + GOAL_LEN, 6 + 2 * GOAL_LEN)),
         }
     )
 

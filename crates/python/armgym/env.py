@@ -44,10 +44,10 @@ class ReachEnv(gymnasium.Env):
         seed = check_seed(seed)
         index = check_seed(index)
         self._env = _armgym.Env(os.fspath(robot), seed, index, {"task": task, **env_options})
-        self.observation_space = observation_space()
+        self.description = self._env.describe()
+        self.observation_space = observation_space(self.description)
         self.action_space = action_space()
         self.render_mode = None
-        self.description = self._env.describe()
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)

@@ -58,12 +58,12 @@ class ReachVectorEnv(VectorEnv):
             os.fspath(robot), int(num_envs), check_seed(seed), {"task": task, **env_options}
         )
         self.num_envs = int(num_envs)
-        self.single_observation_space = observation_space()
+        self.description = self._env.describe()
+        self.single_observation_space = observation_space(self.description)
         self.single_action_space = action_space()
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.render_mode = None
-        self.description = self._env.describe()
         self.final_obs_batch: dict[str, np.ndarray] | None = None
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):

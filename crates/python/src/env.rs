@@ -85,7 +85,8 @@ impl PyEnv {
     /// `(seed, index)` (as built with it); without one a new target is drawn — except right
     /// after construction or a seeded reset, whose first observation is returned, so that
     /// `Env(.., seed=s).reset()` equals `reset(seed=s)`. `target` (x, y, z in metres) sets
-    /// the target instead of drawing one.
+    /// the target instead of drawing one; it must lie in the task's Search box (the arm cannot
+    /// move outside it).
     #[pyo3(signature = (seed=None, target=None))]
     fn reset<'py>(
         &mut self,
@@ -99,9 +100,12 @@ impl PyEnv {
         }
         let obs = match target {
             Some(t) => {
-                if !t.iter().all(|v| v.is_finite()) {
+                let search = &self.env.spec().task().search;
+                if !search.contains(&nalgebra::Vector3::from(t)) {
                     return Err(PyValueError::new_err(format!(
-                        "target: expected three finite numbers (m), got {t:?}"
+                        "target: expected a point of the Search box [{:?}, {:?}] (m), got {t:?}",
+                        <[f64; 3]>::from(search.min),
+                        <[f64; 3]>::from(search.max)
                     )));
                 }
                 self.env.reset_with_target(t)

@@ -61,7 +61,41 @@ pub fn describe<'py>(py: Python<'py>, spec: &EnvSpec) -> PyResult<Bound<'py, PyD
     d.set_item("home", task.home.as_slice().to_vec())?;
     d.set_item("static_target", task.static_target())?;
     d.set_item("options", options::config_to_dict(py, spec.config())?)?;
+    let (low, high) = obs_bounds(spec);
+    d.set_item("obs_low", low.to_vec())?;
+    d.set_item("obs_high", high.to_vec())?;
     Ok(d)
+}
+
+/// Bounds of every observation value, as observed (scaled when normalising): positions and
+/// goals within the robot's reach of its base origin — `R = Σ (|a| + |d| + the largest
+/// prismatic travel) + |tool offset|`, the triangle inequality over the DH chain — or inside
+/// the Search box (which a target given to `reset` must lie in), velocities within `2R` per
+/// step duration; widened by 1 % + 1 mm so that rounding to f32 stays inside.
+pub fn obs_bounds(spec: &EnvSpec) -> ([f32; OBS_LEN], [f32; OBS_LEN]) {
+    let robot = spec.robot();
+    let reach: f64 = robot
+        .joints()
+        .iter()
+        .map(|j| {
+            let travel = match j.kind {
+                armgym_kinematics::JointKind::Prismatic => j.limits[0].abs().max(j.limits[1].abs()),
+                armgym_kinematics::JointKind::Revolute => 0.0,
+            };
+            j.a.abs() + j.d.abs() + travel
+        })
+        .sum::<f64>()
+        + robot.tool().translation.vector.norm();
+    let r = reach * 1.01 + 1e-3;
+    let base = robot.base().translation.vector;
+    let search = &spec.task().search;
+    let lo = (base - nalgebra::Vector3::repeat(r)).inf(&search.min);
+    let hi = (base + nalgebra::Vector3::repeat(r)).sup(&search.max);
+    let vmax = nalgebra::Vector3::repeat(2.0 * r / spec.config().step_duration);
+    let (mut low, mut high) = ([0.0f32; OBS_LEN], [0.0f32; OBS_LEN]);
+    spec.encode(&lo, &(-vmax), &lo, &mut low);
+    spec.encode(&hi, &vmax, &hi, &mut high);
+    (low, high)
 }
 
 /// `compute_reward(achieved, desired)` of a spec on `(N, 3)` or `(3,)` goals; a scalar for
