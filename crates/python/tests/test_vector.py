@@ -113,3 +113,49 @@ def test_vector_errors():
     # float64 and list actions are converted, not rejected.
     vec.step(np.zeros((3, 3)))
     vec.step([[0.1, 0.0, 0.0]] * 3)
+
+
+def test_the_gil_is_released_while_stepping():
+    """While one thread is inside a long `step` (16 384 environments, about a second), the
+    main thread runs Python. The worker reads the main thread's loop counter right before and
+    right after the step: with the GIL held through the step the counter could advance only
+    during a thread switch interval (set to 1 ms here) on either side of it."""
+    import sys
+    import threading
+    import time
+
+    n_envs = 16384
+    vec = armgym.make_vec(UR3, num_envs=n_envs, seed=0)
+    vec.reset()
+    actions = np.random.default_rng(0).uniform(-1, 1, (n_envs, 3)).astype(np.float32)
+    counter = [0]
+    marks = {}
+
+    def worker():
+        marks["c0"], t0 = counter[0], time.perf_counter()
+        vec.step(actions)
+        marks["c1"], marks["seconds"] = counter[0], time.perf_counter() - t0
+
+    # The main thread's loop rate alone, in the same conditions.
+    t, n = time.perf_counter(), 0
+    while time.perf_counter() - t < 0.1:
+        for _ in range(1000):
+            counter[0] += 1
+        n += 1000
+    rate = n / (time.perf_counter() - t)
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(0.001)
+    try:
+        thread = threading.Thread(target=worker)
+        thread.start()
+        while thread.is_alive():
+            counter[0] += 1
+        thread.join()
+    finally:
+        sys.setswitchinterval(interval)
+    # Seconds of the main thread's loop that ran while the worker was stepping. Held: at most
+    # ~2 ms (a switch interval each side). Released: the main thread shares the cores with
+    # the stepping threads, a tenth to a half of the step (0.068 of 0.59 s measured under a
+    # load average of 9 on 2 cores).
+    ran = (marks["c1"] - marks["c0"]) / rate
+    assert marks["seconds"] > 0.2 and ran > 0.02, (ran, marks, rate)
