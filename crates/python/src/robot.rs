@@ -226,7 +226,7 @@ impl PyRobot {
     /// target poses from `start` (one `(dof,)` configuration for all, or `(N, dof)`; within
     /// the joint limits). Returns a dict of arrays, one entry per pose: `q` (N, dof) the
     /// configuration reached (also when not converged), `success` (converged), `iterations`,
-    /// `error` (E = ½·eᵀ·W·e, the `armgym ik` column), `position_error` (m),
+    /// `residual` (E = ½·eᵀ·W·e, the `armgym ik` CSV's `error` column), `position_error` (m),
     /// `orientation_error` (rad) and `status` (a name per pose).
     #[pyo3(signature = (poses, start, method="lm", max_iterations=100, tolerance=1e-30,
         waypoints=1, position_only=false, damping_bias=1e-4))]
@@ -319,7 +319,7 @@ impl PyRobot {
                 s.iter_mut().zip(&results).for_each(|(x, r)| *x = f(r))
             })
         };
-        d.set_item("error", col(|r| r.error))?;
+        d.set_item("residual", col(|r| r.error))?;
         d.set_item("position_error", col(|r| r.position_error))?;
         d.set_item("orientation_error", col(|r| r.orientation_error))?;
         let names: Vec<&str> = results.iter().map(|r| status_name(r.status)).collect();

@@ -89,7 +89,7 @@ def test_ik_batch_equals_the_cli(tmp_path):
         r = robot.ik(rows, start, method=method, waypoints=5)
         np.testing.assert_array_equal(r["success"], cli[:, 0] == 1)
         np.testing.assert_array_equal(r["iterations"], cli[:, 1])
-        np.testing.assert_allclose(r["error"], cli[:, 2], rtol=1e-9, atol=1e-300)
+        np.testing.assert_allclose(r["residual"], cli[:, 2], rtol=1e-9, atol=1e-300)
         np.testing.assert_allclose(r["q"], cli[:, 3:], atol=1e-9)
     # The solutions reach the poses (FK round trip) where they converged; matrices give the
     # same result as the (x, y, z, quaternion) rows.
