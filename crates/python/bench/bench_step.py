@@ -5,10 +5,13 @@
    number of environments, IK preset; a separate process, run right before and after the
    Python loop, the mean of the two taken) and against the same batch stepped by Rust alone
    inside the extension (``bench_rust``: random actions drawn in Rust, no Python in the loop).
+   Rates per wall second and per CPU second (the process's threads; ``armgym bench env``'s
+   ``steps_per_cpu_second``), which a shared machine's other load moves less.
 2. One environment: the Python-side cost of ``env.step`` beyond the Rust step. The same
    pre-drawn actions are stepped twice from the same seed — from Python (``env.step`` in a
    loop, resetting at episode ends) and from Rust (``bench_rust``, the same steps and resets)
-   — and the difference per step is the overhead; repeated, the median reported.
+   — timed in the thread's CPU time, and the difference per step is the overhead; repeated,
+   the median reported.
 
 Usage (from the repository root, the package installed, the workspace built):
 
@@ -50,41 +53,51 @@ def cli_bench(binary: Path, robot: str, task: str, envs: int, steps: int, preset
     raise RuntimeError(f"no JSON line in the output of armgym bench env:\n{out}")
 
 
-def python_vec(robot: str, task: str, envs: int, steps: int, preset: str, seed: int) -> float:
+def python_vec(robot: str, task: str, envs: int, steps: int, preset: str, seed: int) -> tuple[float, float]:
+    """Steps per wall second and per CPU second (all of the process's threads)."""
     vec = armgym.make_vec(robot, task=task, num_envs=envs, seed=seed, ik={"preset": preset})
     vec.reset()
     rng = np.random.default_rng(seed)
     batches = max(1, steps // envs)
     for _ in range(min(10, batches)):  # warm-up: pool threads started, caches filled
         vec.step(rng.uniform(-1, 1, (envs, 3)).astype(np.float32))
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     for _ in range(batches):
         vec.step(rng.uniform(-1, 1, (envs, 3)).astype(np.float32))
-    return batches * envs / (time.perf_counter() - t)
+    n = batches * envs
+    return n / (time.perf_counter() - t), n / (time.process_time() - c)
 
 
-def rust_vec(robot: str, task: str, envs: int, steps: int, preset: str, seed: int) -> float:
+def rust_vec(robot: str, task: str, envs: int, steps: int, preset: str, seed: int) -> tuple[float, float]:
     vec = armgym.make_vec(robot, task=task, num_envs=envs, seed=seed, ik={"preset": preset})
     vec.reset()
     batches = max(1, steps // envs)
     vec.bench_rust(min(10, batches), seed)
-    return batches * envs / vec.bench_rust(batches, seed + 1)
+    c = time.process_time()
+    wall = vec.bench_rust(batches, seed + 1)
+    n = batches * envs
+    return n / wall, n / (time.process_time() - c)
 
 
 def single_overhead(robot: str, task: str, steps: int, preset: str, seed: int) -> dict:
     actions = np.random.default_rng(seed).uniform(-1, 1, (steps, 3)).astype(np.float32)
+    # Thread CPU time, not wall time: on a shared machine a preempted thread's wall time grows
+    # with the others' load, its CPU time does not (the Rust loop runs on this thread too).
+    clock = time.thread_time
     env = armgym.make(robot, task=task, seed=seed, ik={"preset": preset})
     env.reset()
     step, reset = env.step, env.reset
-    t = time.perf_counter()
+    t = clock()
     for a in actions:
         _, _, terminated, truncated, _ = step(a)
         if terminated or truncated:
             reset()
-    py = time.perf_counter() - t
+    py = clock() - t
     env = armgym.make(robot, task=task, seed=seed, ik={"preset": preset})
     env.reset()
-    rust = env.bench_rust(actions)
+    t = clock()
+    env.bench_rust(actions)
+    rust = clock() - t
     return {"python_us": 1e6 * py / steps, "rust_us": 1e6 * rust / steps}
 
 
@@ -105,12 +118,18 @@ def main() -> None:
     rounds = []
     for k in range(args.repeats):
         before = cli_bench(Path(args.binary), robot, args.task, args.envs, args.steps, args.preset)
-        py = python_vec(robot, args.task, args.envs, args.steps, args.preset, args.seed + k)
-        rust = rust_vec(robot, args.task, args.envs, args.steps, args.preset, args.seed + k)
+        py, py_cpu = python_vec(robot, args.task, args.envs, args.steps, args.preset, args.seed + k)
+        rust, rust_cpu = rust_vec(robot, args.task, args.envs, args.steps, args.preset, args.seed + k)
         after = cli_bench(Path(args.binary), robot, args.task, args.envs, args.steps, args.preset)
         cli = (before["steps_per_second"] + after["steps_per_second"]) / 2
+        cpu = [r.get("steps_per_cpu_second") for r in (before, after)]
+        cli_cpu = sum(cpu) / 2 if None not in cpu else None
         rounds.append({"cli_steps_per_s": cli, "python_steps_per_s": py, "rust_in_module_steps_per_s": rust,
-                       "python_over_cli": py / cli, "cli_threads": before["threads"]})
+                       "python_over_cli": py / cli,
+                       "cli_steps_per_cpu_s": cli_cpu, "python_steps_per_cpu_s": py_cpu,
+                       "rust_in_module_steps_per_cpu_s": rust_cpu,
+                       "python_over_cli_cpu": py_cpu / cli_cpu if cli_cpu else None,
+                       "cli_threads": before["threads"], "cli_wait_share": before.get("cpu_wait_share")})
     singles = [single_overhead(robot, args.task, args.single_steps, args.preset, args.seed + k)
                for k in range(args.repeats)]
     med = lambda xs: statistics.median(xs)  # noqa: E731
@@ -124,6 +143,8 @@ def main() -> None:
             "median_python_steps_per_s": med([r["python_steps_per_s"] for r in rounds]),
             "median_rust_in_module_steps_per_s": med([r["rust_in_module_steps_per_s"] for r in rounds]),
             "median_python_over_cli": med([r["python_over_cli"] for r in rounds]),
+            "median_python_over_cli_cpu": med([r["python_over_cli_cpu"] for r in rounds
+                                               if r["python_over_cli_cpu"] is not None] or [float("nan")]),
             "rounds": rounds,
         },
         "single": {

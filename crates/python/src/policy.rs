@@ -87,7 +87,7 @@ impl PyPolicy {
         let a: Bound<'py, PyArray2<f32>> =
             new2(py, n, act_dim, |s: &mut [f32]| s.copy_from_slice(&actions));
         if single {
-            return Ok(a.call_method1("reshape", (act_dim,))?);
+            return a.call_method1("reshape", (act_dim,));
         }
         Ok(a.into_any())
     }

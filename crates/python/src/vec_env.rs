@@ -14,17 +14,16 @@ use pyo3::types::{PyDict, PyTuple};
 use std::path::PathBuf;
 use std::sync::Arc;
 
+/// `observation`, `achieved_goal` and `desired_goal` arrays of a batch.
+pub type ObsArrays<'py> = (
+    Bound<'py, PyArray2<f32>>,
+    Bound<'py, PyArray2<f32>>,
+    Bound<'py, PyArray2<f32>>,
+);
+
 /// The three entries of observation rows (N × [`OBS_LEN`]) as fresh arrays:
 /// `observation` (N × 6), `achieved_goal` (N × 3), `desired_goal` (N × 3).
-pub fn split_obs<'py>(
-    py: Python<'py>,
-    flat: &[f32],
-    n: usize,
-) -> (
-    Bound<'py, PyArray2<f32>>,
-    Bound<'py, PyArray2<f32>>,
-    Bound<'py, PyArray2<f32>>,
-) {
+pub fn split_obs<'py>(py: Python<'py>, flat: &[f32], n: usize) -> ObsArrays<'py> {
     let part = |range: std::ops::Range<usize>| {
         let w = range.len();
         new2(py, n, w, |s: &mut [f32]| {
