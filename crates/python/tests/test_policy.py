@@ -11,7 +11,10 @@ import numpy as np
 import pytest
 
 import armgym
-from conftest import armgym_cli, json_head
+from conftest import ROOT, armgym_cli, json_head
+
+# The committed 100 000-step UR3 E1 TD3 run (results/ur3-td3-e1: [256, 256, 256] networks).
+COMMITTED = ROOT / "results" / "ur3-td3-e1"
 
 
 def python_eval(policy: armgym.Policy, targets: int, seed: int) -> dict:
@@ -47,23 +50,27 @@ def python_eval(policy: armgym.Policy, targets: int, seed: int) -> dict:
     }
 
 
+@pytest.mark.parametrize("run", ["tiny", "committed"])
 @pytest.mark.parametrize("actor", ["online", "target"])
-def test_predict_gives_what_armgym_eval_gives(tiny_run, actor):
-    targets, seed = 40, 77
-    cli = json_head(armgym_cli("eval", tiny_run, "--targets", targets, "--seed", seed, "--actor", actor))
-    policy = armgym.load_policy(tiny_run, actor=actor)
+def test_predict_gives_what_armgym_eval_gives(tiny_run, run, actor):
+    run_dir = tiny_run if run == "tiny" else COMMITTED
+    targets, seed = (40, 77) if run == "tiny" else (20, 5)
+    cli = json_head(armgym_cli("eval", run_dir, "--targets", targets, "--seed", seed, "--actor", actor))
+    policy = armgym.load_policy(run_dir, actor=actor)
     assert policy.actor == actor == cli["actor"] and policy.algorithm == cli["algorithm"] == "TD3"
     mine = python_eval(policy, targets, seed)
     for key, value in mine.items():
         assert value == pytest.approx(cli[key], abs=1e-6), key
-    # A run of 400 steps reaches few targets; the episodes still end in different ways.
-    assert 0 < mine["mean_episode_length_all"] <= 30
+    if run == "committed":
+        assert mine["success_rate"] >= 0.9  # a trained policy: the comparison covers successes
 
 
+@pytest.mark.parametrize("run", ["tiny", "committed"])
 @pytest.mark.parametrize("actor", ["online", "target"])
-def test_predict_reproduces_the_armgym_predict_path(tiny_run, tmp_path, actor):
-    out = json.loads(armgym_cli("predict", tiny_run, "--actor", actor, "--out", tmp_path))
-    policy = armgym.load_policy(tiny_run, actor=actor)
+def test_predict_reproduces_the_armgym_predict_path(tiny_run, tmp_path, run, actor):
+    run_dir = tiny_run if run == "tiny" else COMMITTED
+    out = json.loads(armgym_cli("predict", run_dir, "--actor", actor, "--out", tmp_path))
+    policy = armgym.load_policy(run_dir, actor=actor)
     env = policy.make_env(seed=12345)
     obs, _ = env.reset(options={"target": out["target"]})
     path = [env.position]
