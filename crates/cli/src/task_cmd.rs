@@ -155,6 +155,23 @@ fn derive(args: &DeriveArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The largest document position of any table in `table` (recursively), 0 when none.
+fn last_position(table: &toml_edit::Table) -> isize {
+    let mut last = table.position().unwrap_or(0);
+    for (_, item) in table.iter() {
+        match item {
+            toml_edit::Item::Table(t) => last = last.max(last_position(t)),
+            toml_edit::Item::ArrayOfTables(a) => {
+                for t in a.iter() {
+                    last = last.max(last_position(t));
+                }
+            }
+            _ => {}
+        }
+    }
+    last
+}
+
 /// Merges the derived sections into the robot file (atomically), then reads it back.
 fn write_into(file: &Path, fragment: &str, replace: bool) -> anyhow::Result<()> {
     let text = std::fs::read_to_string(file)
@@ -163,24 +180,31 @@ fn write_into(file: &Path, fragment: &str, replace: bool) -> anyhow::Result<()> 
         .parse()
         .map_err(|e| InputError(format!("{}: {e}", file.display())))?;
     let frag: toml_edit::DocumentMut = fragment.parse()?;
-    let table_of = |doc: &mut toml_edit::DocumentMut, key: &str| -> anyhow::Result<()> {
-        let item = doc
-            .entry(key)
-            .or_insert_with(|| toml_edit::Item::Table(toml_edit::Table::new()));
-        if item.as_table().is_none() {
-            return Err(InputError(format!(
-                "{}: key `{key}`: expected a table [{key}]",
-                file.display()
-            ))
-            .into());
-        }
-        Ok(())
-    };
+    // New tables go after everything the file has (their positions in the fragment would
+    // interleave them with the file's own, e.g. between two `[[joints]]`).
+    let mut next = last_position(doc.as_table()) + 1;
+    let table_of =
+        |doc: &mut toml_edit::DocumentMut, key: &str, next: &mut isize| -> anyhow::Result<()> {
+            let item = doc.entry(key).or_insert_with(|| {
+                let mut t = toml_edit::Table::new();
+                t.set_position(Some(*next));
+                *next += 1;
+                toml_edit::Item::Table(t)
+            });
+            if item.as_table().is_none() {
+                return Err(InputError(format!(
+                    "{}: key `{key}`: expected a table [{key}]",
+                    file.display()
+                ))
+                .into());
+            }
+            Ok(())
+        };
     for (section, body) in frag.iter() {
         let Some(body) = body.as_table() else {
             continue;
         };
-        table_of(&mut doc, section)?;
+        table_of(&mut doc, section, &mut next)?;
         let target = doc[section]
             .as_table_mut()
             .ok_or_else(|| anyhow::anyhow!("[{section}] is a table"))?;
@@ -199,7 +223,12 @@ fn write_into(file: &Path, fragment: &str, replace: bool) -> anyhow::Result<()> 
                 ))
                 .into());
             }
-            target.insert(key, value.clone());
+            let mut value = value.clone();
+            if let Some(t) = value.as_table_mut() {
+                t.set_position(Some(next));
+                next += 1;
+            }
+            target.insert(key, value);
         }
     }
     write_atomic(file, doc.to_string().as_bytes())?;

@@ -6,7 +6,7 @@ mod common;
 use common::{armgym, input_error, path_str as s, robots, temp_dir};
 
 /// A copy of the UR3 file without its tasks and homes: `--write` adds both tasks and the
-/// derived home, keeps the comments, and the file reads back with them; the JSON summary has
+/// derived home after the file's own text, keeps the comments, and the file reads back with them; the JSON summary has
 /// the figures the issue asks for; a second `--write` refuses to replace them.
 #[test]
 fn derive_writes_tasks_into_a_copy() {
@@ -44,6 +44,19 @@ fn derive_writes_tasks_into_a_copy() {
     assert!(j["grid_reachable_share"].as_f64().unwrap() > 0.0);
     let written = std::fs::read_to_string(&file).unwrap();
     assert!(written.contains("# Collision model"), "comments kept");
+    // The file's own text stays as it was, the derived tables after it (not between two
+    // `[[joints]]`, where the fragment's own table positions would put them).
+    assert!(
+        written.starts_with(stripped.trim_end()),
+        "the file's text changed:\n{written}"
+    );
+    let last_array = written.rfind("[[").unwrap();
+    for table in ["[homes]", "[tasks.e1]", "[tasks.e2]"] {
+        assert!(
+            written.find(table).unwrap() > last_array,
+            "{table} placed early:\n{written}"
+        );
+    }
     let doc: toml::Table = toml::from_str(&written).unwrap();
     assert!(doc["homes"].get("derived").is_some());
     assert_eq!(doc["tasks"]["e2"]["home"].as_str(), Some("derived"));

@@ -14,24 +14,41 @@ use std::fmt::Write;
 /// Resolution the derived boxes, sphere and radius are rounded to [m].
 pub const RESOLUTION: f64 = 1e-4;
 
+/// Grid steps per metre (`1 / RESOLUTION`, exact): dividing an integer count of steps by it
+/// gives the double nearest the decimal, which prints as that decimal (0.105, not
+/// 0.10499999999999998).
+const STEPS_PER_METRE: f64 = 10_000.0;
+
 /// `b` with its faces rounded to [`RESOLUTION`] (inwards when `inward`, else outwards), as
 /// the box of its centre and size: what reading it back from TOML gives.
 pub fn canonical_box(b: &Aabb, inward: bool) -> Aabb {
     let snap = |v: f64, up: bool| {
-        let x = v / RESOLUTION;
-        (if up { x.ceil() } else { x.floor() }) * RESOLUTION
+        let x = v * STEPS_PER_METRE;
+        // A face already on the grid (a canonical box's, off by rounding) stays where it is,
+        // so canonicalising twice changes nothing.
+        if (x - x.round()).abs() < 1e-6 {
+            x.round()
+        } else if up {
+            x.ceil()
+        } else {
+            x.floor()
+        }
     };
-    let min = b.min.map(|v| snap(v, inward));
-    let mut max = b.max.map(|v| snap(v, !inward));
+    let mut center = Vector3::zeros();
+    let mut size = Vector3::zeros();
     for i in 0..3 {
-        max[i] = max[i].max(min[i]);
+        // Whole numbers of steps, so the sum and difference below are exact.
+        let lo = snap(b.min[i], inward);
+        let hi = snap(b.max[i], !inward).max(lo);
+        center[i] = (lo + hi) / (2.0 * STEPS_PER_METRE);
+        size[i] = (hi - lo) / STEPS_PER_METRE;
     }
-    Aabb::from_center_size((min + max) * 0.5, max - min)
+    Aabb::from_center_size(center, size)
 }
 
 /// `v` rounded to [`RESOLUTION`].
 pub fn round(v: f64) -> f64 {
-    (v / RESOLUTION).round() * RESOLUTION
+    (v * STEPS_PER_METRE).round() / STEPS_PER_METRE
 }
 
 fn vec3(v: &Vector3<f64>) -> String {
@@ -39,10 +56,13 @@ fn vec3(v: &Vector3<f64>) -> String {
 }
 
 fn boxed(b: &Aabb) -> String {
+    // A canonical box's centre lies on the half-step grid and its size on the step grid:
+    // print those decimals, not (min + max) / 2's rounding noise.
+    let on_grid = |v: &Vector3<f64>, steps: f64| v.map(|x| (x * steps).round() / steps);
     format!(
         "{{ center = {}, size = {} }}",
-        vec3(&b.center()),
-        vec3(&(b.max - b.min))
+        vec3(&on_grid(&b.center(), 2.0 * STEPS_PER_METRE)),
+        vec3(&on_grid(&(b.max - b.min), STEPS_PER_METRE))
     )
 }
 
