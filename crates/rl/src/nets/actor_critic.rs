@@ -12,9 +12,10 @@ use crate::error::{Result, RlError};
 use crate::nets::actor::Actor;
 use crate::nets::adam::FusedAdam;
 use crate::nets::critic::Critic;
-use crate::nets::mlp::NetArch;
+use crate::nets::mlp::{Mlp, NetArch};
 use crate::nets::polyak::polyak_update;
 use crate::parallel::halves;
+use crate::parallel::warm_pool::for_each_mut;
 use crate::record::{load_module, load_optimizer, save_module, save_optimizer};
 use crate::rng::AgentRng;
 
@@ -158,12 +159,24 @@ impl<A: ActorNet> ActorCriticNets<A> {
     }
 
     /// The soft target updates `θ' ← τθ + (1 − τ)θ'` (SPEC Eq. 4.26's targets): of critics and
-    /// target actor side by side on rayon's pool, or of the critics alone when there is no
-    /// target actor; each target blended where it lies ([`polyak_update`]).
+    /// target actor side by side on rayon's pool, or of the critic heads side by side when there
+    /// is no target actor (SAC); each target blended where it lies ([`polyak_update`]), so the
+    /// numbers are those of one blend of the whole modules.
     pub fn soft_update_targets(&mut self, tau: f64) {
         let critic_target = std::mem::take(&mut self.critic_target);
         let Some(actor_target) = self.actor_target.take() else {
-            self.critic_target = polyak_update(&self.critic, critic_target, tau);
+            // SAC: the critic heads side by side instead, each blended where it lies.
+            let mut pairs: Vec<(&Mlp, Mlp)> = self
+                .critic
+                .q_nets
+                .iter()
+                .zip(critic_target.q_nets)
+                .collect();
+            let q_nets = for_each_mut(&mut pairs, &|(online, target): &mut (&Mlp, Mlp)| {
+                crate::parallel::denormals::flush_denormals();
+                polyak_update(*online, std::mem::take(target), tau)
+            });
+            self.critic_target = Critic { q_nets };
             return;
         };
         let (critic_target, actor_target) = crate::parallel::warm_pool::join(
@@ -270,5 +283,50 @@ impl ActorCriticNets<Actor> {
             }
             loss
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::nets::gaussian::GaussianActor;
+    use crate::nets::tensors::to_vec;
+    use crate::rng::rng_from_seed;
+
+    fn params(critic: &Critic) -> Vec<f32> {
+        critic
+            .q_nets
+            .iter()
+            .flat_map(|q| &q.layers)
+            .flat_map(|l| {
+                let mut v = to_vec(l.weight.val());
+                v.extend(to_vec(l.bias.as_ref().expect("bias").val()));
+                v
+            })
+            .collect()
+    }
+
+    /// Without a target actor (SAC) the critic heads are blended side by side: the numbers of
+    /// one blend of the whole critic, bit for bit, on one thread and on two.
+    #[test]
+    fn heads_blended_side_by_side_equal_one_blend() {
+        let arch = NetArch::relu(&[6, 5]);
+        let device = Device::flex();
+        for threads in [1, 2] {
+            let mut rng = rng_from_seed(3);
+            let mut nets = ActorCriticNets::<GaussianActor>::new(
+                3, 2, 2, &arch, 1e-8, false, &device, &mut rng,
+            );
+            let other = Critic::new(3, 2, 2, &arch, &nets.inner, &mut rng_from_seed(9));
+            nets.critic_target = other.clone();
+            let want = params(&polyak_update(&nets.critic, other, 0.3));
+            assert_ne!(want, params(&nets.critic_target));
+            let pool = armgym_env::rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| nets.soft_update_targets(0.3));
+            assert_eq!(params(&nets.critic_target), want, "{threads} threads");
+        }
     }
 }

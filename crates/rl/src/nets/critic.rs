@@ -64,8 +64,15 @@ impl Critic {
     /// (the targets; see [`Critic::min_q_in_turn`] for the others). The heads are evaluated in
     /// parallel on rayon's pool ([`crate::parallel::warm_pool::for_each_mut`]; in turn when it has one
     /// thread), each on a thread that flushes subnormals to zero ([`crate::parallel::denormals`]); the result does not depend on the thread count.
+    /// A single head is evaluated on the batch's two halves side by side
+    /// ([`crate::parallel::halves::map_rows`]), with the numbers of one call.
     pub fn min_q(&self, obs: Tensor<2>, actions: Tensor<2>) -> Tensor<2> {
         let input = Tensor::cat(vec![obs, actions], 1);
+        if let [q] = self.q_nets.as_slice() {
+            // One head (DDPG): the batch's two halves side by side instead (rows are
+            // independent, so the numbers are those of one call).
+            return crate::parallel::halves::map_rows(input, |x| q.forward(x));
+        }
         let mut heads: Vec<&Mlp> = self.q_nets.iter().collect();
         for_each_mut(&mut heads, &|q: &mut &Mlp| {
             crate::parallel::denormals::flush_denormals();
@@ -254,6 +261,43 @@ mod tests {
                 (x - z).abs() <= 1e-6,
                 "parameter {i}: one optimizer {x}, per head {z}"
             );
+        }
+    }
+
+    /// One head's `min_q` (computed on the batch's halves) is that head's forward pass, bit for
+    /// bit, on one thread and on two; two heads give the element-wise minimum.
+    #[test]
+    fn min_q_is_the_single_head_or_the_minimum() {
+        let inner = Device::flex().without_autodiff();
+        let obs = Tensor::<2>::random([7, 3], Distribution::Uniform(-1.0, 1.0), &inner);
+        let actions = Tensor::<2>::random([7, 2], Distribution::Uniform(-1.0, 1.0), &inner);
+        let arch = NetArch::relu(&[16, 8]);
+        let one = Critic::new(3, 2, 1, &arch, &inner, &mut rng_from_seed(5));
+        let two = Critic::new(3, 2, 2, &arch, &inner, &mut rng_from_seed(6));
+        let to_vec = crate::nets::tensors::to_vec;
+        for threads in [1, 2] {
+            let pool = armgym_env::rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let (min_one, min_two) = pool.install(|| {
+                (
+                    to_vec(one.min_q(obs.clone(), actions.clone())),
+                    to_vec(two.min_q(obs.clone(), actions.clone())),
+                )
+            });
+            assert_eq!(min_one, to_vec(one.q1(obs.clone(), actions.clone())));
+            let heads: Vec<Vec<f32>> = two
+                .forward(obs.clone(), actions.clone())
+                .into_iter()
+                .map(to_vec)
+                .collect();
+            let want: Vec<f32> = heads[0]
+                .iter()
+                .zip(&heads[1])
+                .map(|(a, b)| a.min(*b))
+                .collect();
+            assert_eq!(min_two, want);
         }
     }
 

@@ -68,28 +68,49 @@ where
     M: Module + Sync,
     F: Fn(&M, Tensor<2>, f32) -> Tensor<1> + Sync,
 {
+    let (value, grads, _) = loss_gradient_with(module, x, device, |m, rows, batch| {
+        (term(m, rows, batch), ())
+    });
+    (value, grads)
+}
+
+/// [`loss_gradient`] for a `term` that also returns something computed on its way to the loss
+/// (SAC's `log π(a|s)` for the temperature's step, detached): the value, the gradient, and
+/// each term's by-product in row order (one when the batch has fewer than two rows).
+pub(crate) fn loss_gradient_with<M, F, A>(
+    module: &M,
+    x: Tensor<2>,
+    device: &Device,
+    term: F,
+) -> (f32, GradientsParams, Vec<A>)
+where
+    M: Module + Sync,
+    F: Fn(&M, Tensor<2>, f32) -> (Tensor<1>, A) + Sync,
+    A: Send,
+{
     let batch = x.dims()[0];
     let run = |rows: Tensor<2>| {
         crate::parallel::denormals::flush_denormals();
         // A copy with its own leaves: each half's graph stays apart from the other's.
         let own = module.clone().fork(device);
-        let loss = term(&own, rows, batch as f32);
+        let (loss, aux) = term(&own, rows, batch as f32);
         let value = loss.clone().into_scalar::<f32>();
         let grads = GradientsParams::from_grads(loss.backward(), &own);
-        (value, grads)
+        (value, grads, aux)
     };
     if batch < 2 {
-        return run(x);
+        let (value, grads, aux) = run(x);
+        return (value, grads, vec![aux]);
     }
     let [first, second] = split_rows(x);
-    let ((value_a, mut grads_a), (value_b, grads_b)) =
+    let ((value_a, mut grads_a, aux_a), (value_b, grads_b, aux_b)) =
         crate::parallel::warm_pool::join(|| run(first), || run(second));
     let mut sum = SumGradients {
         into: &mut grads_a,
         other: grads_b,
     };
     module.visit(&mut sum);
-    (value_a + value_b, grads_a)
+    (value_a + value_b, grads_a, vec![aux_a, aux_b])
 }
 
 /// Adds `other`'s gradient of each visited parameter to `into`'s (first + second, in that
