@@ -3,11 +3,12 @@
 
 use burn::module::Module;
 use burn::optim::{GradientsParams, ModuleOptimizer};
-use burn::tensor::{Device, Tensor};
+use burn::tensor::{Device, Tensor, TensorData};
 
 use crate::error::Result;
 use crate::nets::adam::step_in_place;
 use crate::nets::mlp::{Mlp, NetArch};
+use crate::parallel::halves;
 use crate::parallel::warm_pool::for_each_mut;
 use crate::rng::AgentRng;
 
@@ -100,7 +101,8 @@ impl Critic {
     /// head `i`'s parameters enter only its own term, so their gradient is that term's, and Adam
     /// works per parameter. The heads build separate autodiff graphs and run in parallel on
     /// rayon's pool (in turn when it has one thread), each on a thread that flushes subnormals
-    /// to zero ([`crate::parallel::denormals`]), with the same numbers either way.
+    /// to zero ([`crate::parallel::denormals`]), with the same numbers either way. A critic of
+    /// one head (DDPG) steps on the batch's two halves side by side instead ([`fit_one_head`]).
     ///
     /// `check` reads each head's loss before its step and refuses a non-finite one (its error
     /// is returned and that head is left as it was). `y` must carry no gradient.
@@ -122,6 +124,9 @@ impl Critic {
             "one optimizer per critic"
         );
         let input = Tensor::cat(vec![obs, actions], 1);
+        if let ([q], [optimizer]) = (self.q_nets.as_mut_slice(), &mut *optimizers) {
+            return fit_one_head(q, optimizer, input, y, scale, learning_rate, check);
+        }
         let mut heads: Vec<(&mut Mlp, &mut ModuleOptimizer)> =
             self.q_nets.iter_mut().zip(optimizers.iter_mut()).collect();
         let losses = for_each_mut(&mut heads, &|(q, optimizer): &mut (
@@ -143,6 +148,49 @@ impl Critic {
         });
         losses.into_iter().sum()
     }
+}
+
+/// [`Critic::fit`] for a critic of one head (DDPG), which has no second head to run beside it:
+/// its loss `scale · mean((Q(s, a) − y)²)` as two half-batch terms side by side
+/// ([`halves::loss_gradient`]: each a sum over its rows divided by the whole batch size, the
+/// gradients summed first half + second half, so the numbers do not depend on the thread count;
+/// they differ from one whole-batch graph in the order of the batch sums, a few ulps). `input`
+/// is `[s, a]`; `check` sees the loss's value before the step.
+fn fit_one_head(
+    q: &mut Mlp,
+    optimizer: &mut ModuleOptimizer,
+    input: Tensor<2>,
+    y: Tensor<2>,
+    scale: f64,
+    learning_rate: f64,
+    check: impl Fn(&Tensor<1>) -> Result<f32>,
+) -> Result<f32> {
+    let device = input.device();
+    let width = input.dims()[1];
+    let (value, grads) = halves::loss_gradient(
+        &*q,
+        Tensor::cat(vec![input, y], 1),
+        &device,
+        |q, rows, batch| {
+            let [n, cols] = rows.dims();
+            let (x, y) = (
+                rows.clone().slice([0..n, 0..width]),
+                rows.slice([0..n, width..cols]),
+            );
+            (q.forward(x) - y)
+                .square()
+                .sum()
+                .div_scalar(batch)
+                .mul_scalar(scale)
+        },
+    );
+    let loss = Tensor::<1>::from_data(
+        TensorData::new(vec![value], [1]),
+        &device.without_autodiff(),
+    );
+    let value = check(&loss)?;
+    step_in_place(optimizer, learning_rate, q, grads);
+    Ok(value)
 }
 
 #[cfg(test)]
@@ -175,21 +223,29 @@ mod tests {
 
     /// Three steps of `fit` (heads in parallel on a two-thread pool, one Adam each) give the
     /// parameters that three steps of one Adam on the summed, scaled loss give: the SB3 way.
+    /// A single head (stepped on the batch's halves, odd batch) gives the whole-batch step's
+    /// parameters to f32 rounding, on one thread and on two.
     #[test]
     fn fit_equals_one_optimizer_on_the_summed_loss() {
+        for (heads, threads) in [(2, 2), (1, 1), (1, 2)] {
+            fit_case(heads, threads);
+        }
+    }
+
+    fn fit_case(heads: usize, threads: usize) {
         let device = Device::flex().autodiff();
         let inner = device.clone().without_autodiff();
         let critic = Critic::new(
             3,
             2,
-            2,
+            heads,
             &NetArch::relu(&[16, 8]),
             &device,
             &mut rng_from_seed(4),
         );
-        let obs = Tensor::<2>::random([32, 3], Distribution::Uniform(-1.0, 1.0), &inner);
-        let actions = Tensor::<2>::random([32, 2], Distribution::Uniform(-1.0, 1.0), &inner);
-        let y = Tensor::<2>::random([32, 1], Distribution::Uniform(-2.0, 0.0), &inner);
+        let obs = Tensor::<2>::random([33, 3], Distribution::Uniform(-1.0, 1.0), &inner);
+        let actions = Tensor::<2>::random([33, 2], Distribution::Uniform(-1.0, 1.0), &inner);
+        let y = Tensor::<2>::random([33, 1], Distribution::Uniform(-2.0, 0.0), &inner);
         let scale = 0.5;
 
         let mut joint = critic.clone();
@@ -209,11 +265,11 @@ mod tests {
         }
 
         let pool = armgym_env::rayon::ThreadPoolBuilder::new()
-            .num_threads(2)
+            .num_threads(threads)
             .build()
             .unwrap();
         let mut split = critic;
-        let mut optimizers = vec![adam(1e-8), adam(1e-8)];
+        let mut optimizers: Vec<_> = (0..heads).map(|_| adam(1e-8)).collect();
         let split_losses: Vec<f32> = pool.install(|| {
             (0..3)
                 .map(|_| {
