@@ -19,6 +19,7 @@
 # thread: for armgym the whole process's over its updates, for Python the timed train() calls').
 set -euo pipefail
 
+ARGS="$*"
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 ROOT="$(cd "$HERE/../.." && pwd)"
 ROUNDS=3
@@ -85,8 +86,8 @@ user, sys_ = map(float, open(tim).read().split()[-2:])
 print(json.dumps({"lib": label, "algo": algo, "threads": int(t), "updates": j["updates"],
                   "ms_per_update": j["ms_per_update"],
                   "cpu_ms_per_update": 1e3 * (user + sys_) / max(1, j["updates"]),
-                  "parts_ms": {k: 1e3 * v / max(1, j["updates"]) for k, v in j["seconds"].items()
-                               if k.endswith("_s") and k in ("targets_s", "critic_s", "actor_s", "polyak_s")}}))
+                  "parts_ms": {k: 1e3 * v / max(1, j["updates"])
+                               for k, v in j["seconds"].get("update", {}).items()}}))
 EOF
 }
 
@@ -105,7 +106,7 @@ for round in $(seq 1 "$ROUNDS"); do
 done
 
 mkdir -p "$(dirname "$OUT")"
-"$PY" - "$RAW" "$OUT" "$ROUNDS" "$STEPS" "$UPDATES" "$ARMGYM" "$BASELINE" "$NOTE" "$*" <<'EOF'
+"$PY" - "$RAW" "$OUT" "$ROUNDS" "$STEPS" "$UPDATES" "$ARMGYM" "$BASELINE" "$NOTE" "$ARGS" <<'EOF'
 import json, os, statistics, subprocess, sys, datetime
 raw, out, rounds, steps, updates, armgym, baseline, note, _ = sys.argv[1:]
 rows = [json.loads(l) for l in open(raw) if l.strip()]
@@ -136,7 +137,7 @@ algos = sorted({r["algo"] for r in rows}, key=["td3", "ddpg", "sac"].index)
 threads = sorted({r["threads"] for r in rows})
 L = []
 L.append("# armgym vs Stable-Baselines3 vs SBX: time of one gradient update\n")
-L.append(f"Written by `bash tests/speed/compare.sh {sys.argv[9]}`".rstrip() + f" at commit {commit}, "
+L.append(f"Written by `{('bash tests/speed/compare.sh ' + sys.argv[9]).strip()}` at commit {commit}, "
          f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC; load average "
          f"{' '.join(load)} when it finished.{(' ' + note) if note else ''}\n")
 L.append(f"- CPU: **{name}**, {info.get('CPU(s)', '?').strip()} CPUs; SIMD flags: {' '.join(simd)}")
