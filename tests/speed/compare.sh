@@ -106,7 +106,7 @@ for round in $(seq 1 "$ROUNDS"); do
 done
 
 mkdir -p "$(dirname "$OUT")"
-"$PY" - "$RAW" "$OUT" "$ROUNDS" "$STEPS" "$UPDATES" "$ARMGYM" "$BASELINE" "$NOTE" "$ARGS" <<'EOF'
+ARMGYM_ROOT="$ROOT" "$PY" - "$RAW" "$OUT" "$ROUNDS" "$STEPS" "$UPDATES" "$ARMGYM" "$BASELINE" "$NOTE" "$ARGS" <<'EOF'
 import json, os, statistics, subprocess, sys, datetime
 raw, out, rounds, steps, updates, armgym, baseline, note, _ = sys.argv[1:]
 rows = [json.loads(l) for l in open(raw) if l.strip()]
@@ -116,7 +116,7 @@ name = info.get("Model name", "?").strip()
 flags = info.get("Flags", "").split()
 simd = [f for f in flags if f.startswith(("avx", "fma", "sse4", "f16c"))]
 try:
-    commit = subprocess.run(["git", "-C", os.path.dirname(os.path.abspath(out)), "rev-parse",
+    commit = subprocess.run(["git", "-C", os.environ["ARMGYM_ROOT"], "rev-parse",
                              "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
 except OSError:
     commit = "?"
