@@ -116,11 +116,11 @@ def test_vector_errors():
 
 
 def test_the_gil_is_released_while_stepping():
-    """While one thread is inside a long `step` (16 384 environments, about a second), the
-    main thread runs Python. The worker reads the main thread's loop counter right before and
-    right after the step: with the GIL held through the step the counter could advance only
-    during a thread switch interval (set to 1 ms here) on either side of it."""
-    import sys
+    """While one thread is inside a long `step` (16 384 environments, a tenth of a second to a
+    second), the main thread runs Python: it stamps the time every 200 loop turns, and some
+    stamp falls in the middle half of the step. With the GIL held through the step no Python
+    bytecode of the main thread could run between the step's entry and its return (the
+    interpreter switches threads only between bytecodes, so at most at either end)."""
     import threading
     import time
 
@@ -128,34 +128,28 @@ def test_the_gil_is_released_while_stepping():
     vec = armgym.make_vec(UR3, num_envs=n_envs, seed=0)
     vec.reset()
     actions = np.random.default_rng(0).uniform(-1, 1, (n_envs, 3)).astype(np.float32)
-    counter = [0]
     marks = {}
+    done = threading.Event()
 
     def worker():
-        marks["c0"], t0 = counter[0], time.perf_counter()
+        marks["t0"] = time.perf_counter()
         vec.step(actions)
-        marks["c1"], marks["seconds"] = counter[0], time.perf_counter() - t0
+        marks["t1"] = time.perf_counter()
+        done.set()
 
-    # The main thread's loop rate alone, in the same conditions.
-    t, n = time.perf_counter(), 0
-    while time.perf_counter() - t < 0.1:
-        for _ in range(1000):
-            counter[0] += 1
-        n += 1000
-    rate = n / (time.perf_counter() - t)
-    interval = sys.getswitchinterval()
-    sys.setswitchinterval(0.001)
-    try:
-        thread = threading.Thread(target=worker)
-        thread.start()
-        while thread.is_alive():
-            counter[0] += 1
-        thread.join()
-    finally:
-        sys.setswitchinterval(interval)
-    # Seconds of the main thread's loop that ran while the worker was stepping. Held: at most
-    # ~2 ms (a switch interval each side). Released: the main thread shares the cores with
-    # the stepping threads, a tenth to a half of the step (0.068 of 0.59 s measured under a
-    # load average of 9 on 2 cores).
-    ran = (marks["c1"] - marks["c0"]) / rate
-    assert marks["seconds"] > 0.2 and ran > 0.02, (ran, marks, rate)
+    stamps = []
+    thread = threading.Thread(target=worker)
+    thread.start()
+    while not done.is_set():
+        for _ in range(200):
+            pass
+        stamps.append(time.perf_counter())
+    thread.join()
+    t0, t1 = marks["t0"], marks["t1"]
+    lo, hi = t0 + 0.25 * (t1 - t0), t0 + 0.75 * (t1 - t0)
+    inside = [t for t in stamps if lo < t < hi]
+    assert t1 - t0 > 0.05, f"the step took {t1 - t0:.4f} s: too short to tell"
+    assert inside, (
+        f"no stamp of the main thread in the middle of a {t1 - t0:.3f} s step "
+        f"({len(stamps)} stamps): the GIL was held"
+    )
