@@ -84,7 +84,8 @@ fn derive_missing_task(resolved: &run::Resolved) -> anyhow::Result<Option<toml::
         "e2" => (TaskChoice::E2, "e2"),
         other => {
             return Err(input(format!(
-                "{}: no task `{other}` (key `tasks.{other}`), and only `e1` and `e2` can be                  derived",
+                "{}: no task `{other}` (key `tasks.{other}`), and only `e1` and `e2` can be \
+                 derived",
                 e.robot_file.display()
             )))
         }
@@ -102,16 +103,17 @@ fn derive_missing_task(resolved: &run::Resolved) -> anyhow::Result<Option<toml::
     if let Some(t) = d.tasks().find(|t| t.task.name == name) {
         let s = &t.summary;
         eprintln!(
-            "armgym train: derived task `{name}`: home {:?}, target box centre {:?} size {:?},              straight-line success {:.3} on {} targets{}; recorded as [task] in the run's              config.toml",
+            "armgym train: derived task `{name}`: home {:?}, target box centre {:?} size {:?}, \
+             straight-line success {:.3} on {} targets{}; recorded as [task] in the run's \
+             config.toml",
             d.home.q,
             s.target[0],
             s.target[1],
             s.straight_success,
             s.samples,
             match (s.obstacle, s.detour_success) {
-                (Some((c, r)), Some(ds)) => format!(
-                    ", obstacle centre {c:?} radius {r}, detour success {ds:.3}"
-                ),
+                (Some((c, r)), Some(ds)) =>
+                    format!(", obstacle centre {c:?} radius {r}, detour success {ds:.3}"),
                 _ => String::new(),
             }
         );
