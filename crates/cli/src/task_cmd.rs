@@ -5,7 +5,9 @@
 
 use crate::error::InputError;
 use crate::files::write_atomic;
-use armgym_env::derive::{derive_tasks, output, Derivation, DeriveOptions, TaskChoice};
+use armgym_env::derive::{
+    derive_tasks, output, Derivation, DeriveOptions, TaskChoice, BOX_FRACTION,
+};
 use armgym_env::{load_robot_with_tasks, EnvConfig};
 use serde_json::json;
 use std::io::Write;
@@ -71,6 +73,14 @@ pub struct DeriveArgs {
     /// With --write: replace tasks and a `derived` home the file already has (else an error).
     #[arg(long, requires = "write")]
     pub replace: bool,
+    /// Edge of the grid the Target box is chosen from, as a fraction of the arm's reach (the
+    /// default gives boxes of the thesis's size relative to the arm).
+    #[arg(long, default_value_t = BOX_FRACTION)]
+    pub box_fraction: f64,
+    /// Appended to the task names (`e1`, `e2`): `--suffix _derived` writes `[tasks.e1_derived]`
+    /// beside a file's own `[tasks.e1]`, for an experiment's `environment.task`.
+    #[arg(long, default_value = "")]
+    pub suffix: String,
 }
 
 /// Runs a task subcommand.
@@ -81,9 +91,16 @@ pub fn run(cmd: &TaskCommand, out: &mut dyn Write) -> anyhow::Result<()> {
 }
 
 /// The command line that reproduces a derivation (recorded in `source` keys).
-pub fn derive_command(robot: &Path, task: &str, seed: u64, samples: usize) -> String {
+pub fn derive_command(
+    robot: &Path,
+    task: &str,
+    seed: u64,
+    samples: usize,
+    box_fraction: f64,
+) -> String {
     format!(
-        "armgym task derive {} --task {task} --seed {seed} --samples {samples}",
+        "armgym task derive {} --task {task} --seed {seed} --samples {samples} --box-fraction \
+         {box_fraction}",
         robot.display()
     )
 }
@@ -95,6 +112,7 @@ pub fn derive_file(
     tasks: TaskChoice,
     seed: u64,
     samples: usize,
+    box_fraction: f64,
     config: EnvConfig,
 ) -> anyhow::Result<Derivation> {
     let (robot, model, _) =
@@ -102,6 +120,7 @@ pub fn derive_file(
     let options = DeriveOptions {
         seed,
         samples,
+        box_fraction,
         tasks,
         config,
         ..DeriveOptions::default()
@@ -113,16 +132,48 @@ fn derive(args: &DeriveArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     if args.samples == 0 {
         return Err(InputError("--samples: expected at least 1".into()).into());
     }
+    if !(args.box_fraction.is_finite() && args.box_fraction > 0.0 && args.box_fraction <= 2.0) {
+        return Err(InputError(format!(
+            "--box-fraction: expected a fraction of the reach in (0, 2], got {}",
+            args.box_fraction
+        ))
+        .into());
+    }
+    if !args
+        .suffix
+        .chars()
+        .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+    {
+        return Err(InputError(format!(
+            "--suffix: expected letters, digits, `_` or `-` (part of a TOML key), got `{}`",
+            args.suffix
+        ))
+        .into());
+    }
     let start = Instant::now();
-    let d = derive_file(
+    let mut d = derive_file(
         &args.robot,
         args.task.choice(),
         args.seed,
         args.samples,
+        args.box_fraction,
         EnvConfig::default(),
     )?;
     let seconds = start.elapsed().as_secs_f64();
-    let command = derive_command(&args.robot, args.task.name(), args.seed, args.samples);
+    for t in d.e1.iter_mut().chain(d.e2.iter_mut()) {
+        t.task.name.push_str(&args.suffix);
+        t.summary.name.push_str(&args.suffix);
+    }
+    let mut command = derive_command(
+        &args.robot,
+        args.task.name(),
+        args.seed,
+        args.samples,
+        args.box_fraction,
+    );
+    if !args.suffix.is_empty() {
+        command.push_str(&format!(" --suffix {}", args.suffix));
+    }
     let text = output::robot_toml(&d, &command);
     let written = if args.write {
         write_into(&args.robot, &text, args.replace)?;
@@ -136,6 +187,7 @@ fn derive(args: &DeriveArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         "file": args.robot.display().to_string(),
         "seed": args.seed,
         "samples": args.samples,
+        "box_fraction": args.box_fraction,
         "seconds": seconds,
         "threads": armgym_env::rayon::current_num_threads(),
         "reach": d.reach,

@@ -5,7 +5,7 @@
 
 use crate::error::InputError;
 use crate::task_cmd;
-use armgym_env::derive::{output, TaskChoice};
+use armgym_env::derive::{output, TaskChoice, BOX_FRACTION};
 use armgym_rl::run::{self, RunError};
 use armgym_rl::schema::apply_override;
 use std::io::Write;
@@ -94,10 +94,17 @@ fn derive_missing_task(resolved: &run::Resolved) -> anyhow::Result<Option<toml::
     eprintln!(
         "armgym train: {} has no task `{name}`: deriving it (`{}`) …",
         e.robot_file.display(),
-        task_cmd::derive_command(&e.robot_file, arg, seed, samples)
+        task_cmd::derive_command(&e.robot_file, arg, seed, samples, BOX_FRACTION)
     );
-    let d = task_cmd::derive_file(&e.robot_file, choice, seed, samples, e.environment.clone())?;
-    let command = task_cmd::derive_command(&e.robot_file, arg, seed, samples);
+    let d = task_cmd::derive_file(
+        &e.robot_file,
+        choice,
+        seed,
+        samples,
+        BOX_FRACTION,
+        e.environment.clone(),
+    )?;
+    let command = task_cmd::derive_command(&e.robot_file, arg, seed, samples, BOX_FRACTION);
     let table = output::inline_task(&d, name, &command)
         .ok_or_else(|| anyhow::anyhow!("the derivation returned no task `{name}`"))?;
     if let Some(t) = d.tasks().find(|t| t.task.name == name) {

@@ -194,3 +194,116 @@ fn an_arm_without_a_region_at_one_orientation_is_bad_input() {
         &["five.toml", "no region reachable with one tool orientation"],
     );
 }
+
+/// `--suffix` writes derived tasks beside a file's own (the hand-made tasks unchanged), and the
+/// environment runs them; `--box-fraction` sets the box's size (a smaller grid gives a smaller
+/// box); bad values of either are bad input naming the option.
+#[test]
+fn suffix_writes_beside_hand_made_tasks_and_box_fraction_sizes_the_box() {
+    let dir = temp_dir("derive-suffix");
+    // The thesis file with its hand-made tasks, without the derived ones it carries.
+    let full = std::fs::read_to_string(robots().join("ur3.toml")).unwrap();
+    let end = full.find("\n[tasks.e1_derived]").unwrap_or(full.len());
+    let src: String = full[..end]
+        .lines()
+        .filter(|l| !l.starts_with("derived = "))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let file = dir.join("ur3.toml");
+    std::fs::write(&file, &src).unwrap();
+    let o = armgym(&[
+        "task",
+        "derive",
+        s(&file),
+        "--task",
+        "e1",
+        "--samples",
+        "100",
+        "--write",
+        "--suffix",
+        "_derived",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout).to_string();
+    let j: serde_json::Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
+    assert_eq!(j["tasks"][0]["name"], "e1_derived");
+    assert_eq!(j["box_fraction"], 0.25);
+    let written = std::fs::read_to_string(&file).unwrap();
+    // Every line of the file is kept, in order; the derived home and task are added.
+    let mut kept = written.lines();
+    for line in src.lines() {
+        assert!(kept.any(|l| l == line), "line lost or moved: {line}");
+    }
+    let doc: toml::Table = toml::from_str(&written).unwrap();
+    let before: toml::Table = toml::from_str(&src).unwrap();
+    for section in ["tasks", "homes"] {
+        for (key, value) in before[section].as_table().unwrap() {
+            assert_eq!(&doc[section][key], value, "{section}.{key} changed");
+        }
+    }
+    let derived = &doc["tasks"]["e1_derived"];
+    assert_eq!(derived["home"].as_str(), Some("derived"));
+    assert!(derived["source"]
+        .as_str()
+        .unwrap()
+        .contains("--suffix _derived"));
+    // The environment runs the derived task: the straight-line controller reaches its targets.
+    let exp = dir.join("exp.toml");
+    std::fs::write(
+        &exp,
+        format!(
+            "[robot]\nfile = {:?}\n[environment]\ntask = \"e1_derived\"\n",
+            s(&file)
+        ),
+    )
+    .unwrap();
+    let r = armgym(&[
+        "rollout",
+        s(&exp),
+        "--policy",
+        "p-controller",
+        "--episodes",
+        "5",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let csv = String::from_utf8_lossy(&r.stdout).to_string();
+    let rows: Vec<&str> = csv.lines().skip(1).filter(|l| !l.is_empty()).collect();
+    assert_eq!(rows.len(), 5, "{csv}");
+    for row in rows {
+        assert_eq!(
+            row.split(',').nth(3),
+            Some("1"),
+            "not reached: {row}\n{csv}"
+        );
+    }
+
+    // Half the grid: a box no larger than the default's (here strictly smaller).
+    let volume = |fraction: &str| {
+        let o = armgym(&[
+            "task",
+            "derive",
+            s(&robots().join("ur3.toml")),
+            "--task",
+            "e1",
+            "--samples",
+            "100",
+            "--box-fraction",
+            fraction,
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let out = String::from_utf8_lossy(&o.stdout).to_string();
+        let j: serde_json::Value = serde_json::from_str(out.lines().last().unwrap()).unwrap();
+        j["tasks"][0]["target_volume"].as_f64().unwrap()
+    };
+    let (small, default) = (volume("0.125"), volume("0.25"));
+    assert!(small > 0.0 && small < default, "{small} vs {default}");
+
+    for (flag, value) in [
+        ("--box-fraction", "0"),
+        ("--box-fraction", "nan"),
+        ("--suffix", "a b"),
+    ] {
+        let o = armgym(&["task", "derive", s(&file), flag, value]);
+        input_error(&o, &[flag]);
+    }
+}

@@ -41,6 +41,15 @@ use std::path::{Path, PathBuf};
 /// Name of the home a derived task starts from, in the robot file's `[homes]`.
 pub const DERIVED_HOME: &str = "derived";
 
+/// Default edge of the Target box's probe grid as a fraction of the arm's reach.
+///
+/// Calibrated on the thesis's six hand-made E1 boxes: their cube-equivalent edge is 0.12–0.29
+/// of the reach (median 0.17), and the largest box of a grid of edge `f · reach` comes out at
+/// 0.6–0.8 of the grid's edge, so 0.25 gives boxes of the thesis's size. Twice that (0.5, the
+/// first default) gave boxes 2–20 times the thesis's, which the published TD3 settings did not
+/// learn within 30 000 steps on two of four added arms (`results/derived-tasks/`).
+pub const BOX_FRACTION: f64 = 0.25;
+
 /// Which tasks to derive.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TaskChoice {
@@ -69,8 +78,8 @@ pub struct DeriveOptions {
     pub pair_samples: usize,
     /// Probe points per axis of the grid the Target box is chosen from (9).
     pub grid: usize,
-    /// Edge of the probe grid as a fraction of the arm's reach (0.5): the largest Target box
-    /// possible, so a bigger arm gets a bigger box.
+    /// Edge of the probe grid as a fraction of the arm's reach ([`BOX_FRACTION`], 0.25): a
+    /// bigger arm gets a bigger box, of about the thesis's size relative to the arm.
     pub box_fraction: f64,
     /// World height below which no target is placed (the table the arm stands on), `None` for
     /// no floor (0 m). Ignored when the home's end-effector is itself below it.
@@ -96,7 +105,7 @@ impl Default for DeriveOptions {
             home_candidates: 3,
             pair_samples: 100_000,
             grid: 9,
-            box_fraction: 0.5,
+            box_fraction: BOX_FRACTION,
             floor: Some(0.0),
             min_singular_value: 1e-3,
             hit_share: [0.2, 0.4],
@@ -505,7 +514,14 @@ pub fn check_task(
     let goals = target_box::sample_box(&task.target, options.samples, &mut rng);
     match task.obstacle {
         Some(armgym_collision::Obstacle::Sphere { center, radius }) => {
-            let p = obstacle::check_all(&spec, &goals, &center, radius, reach, options);
+            let p = obstacle::check_all(
+                &spec,
+                &goals,
+                &center,
+                radius,
+                obstacle::obstacle_scale(options, reach),
+                options,
+            );
             Ok(TaskCheck {
                 samples: goals.len(),
                 straight_success: p.straight_success,

@@ -19,12 +19,29 @@ use std::sync::Arc;
 /// [`DeriveOptions::samples`]).
 const SEARCH_TARGETS: usize = 150;
 
-/// Sphere radii tried, as shares of the arm's reach (the thesis's UR3 sphere, 0.015 m, is
-/// about 0.02 of its reach).
+/// Sphere radii tried, as shares of the obstacle's length scale ([`obstacle_scale`]; at the
+/// first default grid, the reach: the thesis's UR3 sphere, 0.015 m, is about 0.02 of its
+/// reach).
 const RADII: [f64; 3] = [0.02, 0.01, 0.03];
 
+/// The radii tried: [`RADII`] of the reach (the thesis's sphere sizes), then of the length
+/// scale (spheres that fit a small box), each once.
+fn radii(reach: f64, scale: f64) -> Vec<f64> {
+    let mut out: Vec<f64> = Vec::new();
+    for r in RADII
+        .map(|k| round(k * reach))
+        .into_iter()
+        .chain(RADII.map(|k| round(k * scale)))
+    {
+        if r > 0.0 && !out.contains(&r) {
+            out.push(r);
+        }
+    }
+    out
+}
+
 /// Offsets of the centre from the line home → E2 box centre, (up, side) as shares of the
-/// reach: off the line, a sphere blocks only the paths on its side.
+/// length scale: off the line, a sphere blocks only the paths on its side.
 const OFFSETS: [(f64, f64); 13] = [
     (0.0, 0.0),
     (0.05, 0.0),
@@ -41,8 +58,8 @@ const OFFSETS: [(f64, f64); 13] = [
     (0.0, -0.15),
 ];
 
-/// Screened placements given the full check (hit share on every target, detours), nearest
-/// the middle of the hit-share range first.
+/// Screened placements of each radius family given the full check (hit share on every
+/// target, detours), nearest the middle of the hit-share range first.
 const MAX_FULL_CHECKS: usize = 8;
 
 /// Where the sphere's centre lies along the chosen axis, as shares of the way from the home
@@ -51,6 +68,13 @@ const CENTRE_SHARES: [f64; 4] = [0.45, 0.35, 0.25, 0.55];
 
 /// The E2 Target box starts this share of the way from the home to the far face.
 const NEAR_FACE: f64 = 0.6;
+
+/// The length every distance of the obstacle search is a share of: twice the edge of the
+/// Target box's probe grid (`2 · box_fraction · reach`), so the sphere, its offsets and the
+/// detours scale with the box they sit in (at `box_fraction` 0.5 it is the reach itself).
+pub fn obstacle_scale(options: &DeriveOptions, reach: f64) -> f64 {
+    2.0 * options.box_fraction * reach
+}
 
 /// The placed obstacle and its figures.
 #[derive(Clone, Debug, PartialEq)]
@@ -79,13 +103,15 @@ pub struct PlacedObstacle {
 /// along the axis on which the box reaches farthest from it; the Search box and home are
 /// E1's (the thesis uses one Search box for both). Candidate spheres: centres
 /// [`CENTRE_SHARES`] of the way along that axis on the line from the home to the E2 box's
-/// centre, moved off it by [`OFFSETS`], radii [`RADII`]; each clear of the E2 box by 2 % of
-/// the reach, inside the Search box, the home configuration clear of it. Each is screened by
-/// the share of straight episodes (to [`SEARCH_TARGETS`] of the targets) ending on the
-/// obstacle; those in `options.hit_share`, nearest its middle first, get the full check on
+/// centre, moved off it by [`OFFSETS`], radii [`RADII`] of the reach and of the length scale
+/// ([`obstacle_scale`]); each clear of the E2 box by 2 % of the length scale, inside the
+/// Search box, the home configuration clear of it. Each is screened by the share of straight
+/// episodes (to [`SEARCH_TARGETS`] of the targets) ending on the obstacle; those in
+/// `options.hit_share`, the reach's radii first and each nearest its middle first (at most
+/// [`MAX_FULL_CHECKS`] of each), get the full check on
 /// all `options.samples` targets: every target the straight path does not reach is tried
 /// through a via-point beside the sphere (above, below, left, right and the diagonals, at
-/// five distances, inside the Search box), else through that point and one beside the target,
+/// six distances, inside the Search box), else through that point and one beside the target,
 /// else through points off the home and off the target on the same side. The first with its hit share in range and every
 /// target reached wins; failing that, one within 0.05 of the range with every target reached.
 ///
@@ -100,6 +126,7 @@ pub fn place_obstacle<R: Rng + ?Sized>(
     reach: f64,
     rng: &mut R,
 ) -> Result<PlacedObstacle, DeriveError> {
+    let scale = obstacle_scale(options, reach);
     let h = e1.home_position(robot);
     let t = &e1.target;
     let (axis, sign, span) = (0..3)
@@ -115,7 +142,7 @@ pub fn place_obstacle<R: Rng + ?Sized>(
         file: file.to_path_buf(),
         reason,
     };
-    if span < 0.05 * reach {
+    if span < 0.05 * scale {
         return Err(no(format!(
             "the E1 Target box reaches only {span:.4} m from the home's end-effector, too close \
              for a sphere between them"
@@ -172,10 +199,10 @@ pub fn place_obstacle<R: Rng + ?Sized>(
     let mut hit_range = [f64::INFINITY, f64::NEG_INFINITY];
     for share in CENTRE_SHARES {
         let base = h + (share * span / along) * (tc - h);
-        for radius in RADII.map(|k| round(k * reach)) {
+        for radius in radii(reach, scale) {
             for (du, ds) in OFFSETS {
-                let center = (base + (du * up + ds * side) * reach).map(round);
-                if target.signed_distance(&center) < radius + 0.02 * reach
+                let center = (base + (du * up + ds * side) * scale).map(round);
+                if target.signed_distance(&center) < radius + 0.02 * scale
                     || !e1.search.contains(&center)
                 {
                     continue;
@@ -187,7 +214,10 @@ pub fn place_obstacle<R: Rng + ?Sized>(
                 let s = hit_share(&straight_batch(&spec, search_goals));
                 hit_range = [hit_range[0].min(s), hit_range[1].max(s)];
                 if (lo..=hi).contains(&s) {
-                    screened.push(((s - mid).abs(), center, radius));
+                    // Spheres of the thesis's size (shares of the reach) before the smaller
+                    // ones of the length scale.
+                    let small = radius < round(RADII[1] * reach);
+                    screened.push((f64::from(u8::from(small)) + (s - mid).abs(), center, radius));
                 }
             }
         }
@@ -199,15 +229,23 @@ pub fn place_obstacle<R: Rng + ?Sized>(
             hit_range[0], hit_range[1]
         )));
     }
-    // Nearest the middle of the range first (ties keep the screening order).
+    // Thesis-sized spheres first, each family nearest the middle of the range first (ties keep
+    // the screening order).
     screened.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut tries = Vec::new();
     let mut fallback: Option<PlacedObstacle> = None;
-    for (_, center, radius) in screened.into_iter().take(MAX_FULL_CHECKS) {
+    let mut checks = [0usize; 2];
+    for (key, center, radius) in screened {
+        // The key's integer part is the family: at most MAX_FULL_CHECKS of each.
+        let family = usize::from(key >= 1.0);
+        if checks[family] == MAX_FULL_CHECKS {
+            continue;
+        }
+        checks[family] += 1;
         let Some(spec) = build(center, radius)? else {
             continue;
         };
-        let placed = check_all(&spec, &goals, &center, radius, reach, options);
+        let placed = check_all(&spec, &goals, &center, radius, scale, options);
         let in_range = (lo..=hi).contains(&placed.hit_share);
         if placed.detour_success >= 1.0 && in_range {
             return Ok(placed);
@@ -235,13 +273,14 @@ pub fn place_obstacle<R: Rng + ?Sized>(
     })
 }
 
-/// Straight episodes to every goal, detours for the failures.
+/// Straight episodes to every goal, detours for the failures (via-points `scale` shares away,
+/// the [`obstacle_scale`]).
 pub(crate) fn check_all(
     spec: &Arc<EnvSpec>,
     goals: &[Vector3<f64>],
     center: &Vector3<f64>,
     radius: f64,
-    reach: f64,
+    scale: f64,
     options: &DeriveOptions,
 ) -> PlacedObstacle {
     let min_sv = options.min_singular_value;
@@ -260,7 +299,7 @@ pub(crate) fn check_all(
             if passes(o, min_sv) {
                 Some(*o)
             } else {
-                detour(spec, &h, g, center, radius, reach, &search, min_sv)
+                detour(spec, &h, g, center, radius, scale, &search, min_sv)
             }
         })
         .collect();
@@ -302,7 +341,7 @@ fn detour(
     goal: &Vector3<f64>,
     center: &Vector3<f64>,
     radius: f64,
-    reach: f64,
+    scale: f64,
     search: &Aabb,
     min_sv: f64,
 ) -> Option<PathOutcome> {
@@ -332,9 +371,9 @@ fn detour(
     // from the same side.
     for kind in [Detour::One, Detour::Two, Detour::Lift] {
         let two = kind != Detour::One;
-        for k in [0.05, 0.1, 0.2, 0.3, 0.4] {
+        for k in [0.025, 0.05, 0.1, 0.2, 0.3, 0.4] {
             for u in &dirs {
-                let off = u * (radius + k * reach);
+                let off = u * (radius + k * scale);
                 let v = if kind == Detour::Lift {
                     home + off
                 } else {
