@@ -43,11 +43,12 @@ pub const DERIVED_HOME: &str = "derived";
 
 /// Default edge of the Target box's probe grid as a fraction of the arm's reach.
 ///
-/// Calibrated on the thesis's six hand-made E1 boxes: their cube-equivalent edge is 0.12–0.29
-/// of the reach (median 0.17), and the largest box of a grid of edge `f · reach` comes out at
-/// 0.6–0.8 of the grid's edge, so 0.25 gives boxes of the thesis's size. Twice that (0.5, the
-/// first default) gave boxes 2–20 times the thesis's, which the published TD3 settings did not
-/// learn within 30 000 steps on two of four added arms (`results/derived-tasks/`).
+/// Calibrated on the thesis's six hand-made E1 boxes, whose cube-equivalent edge is 0.12–0.29
+/// of the reach (median 0.17): the box found in a grid of edge `0.25 · reach` has a
+/// cube-equivalent edge of 0.7–1.0 of the grid's on the twelve arms of `robots/`, 0.64–1.45
+/// times the thesis's volume on UR3, IRB 120 and Epson LS3. Twice that (0.5, the first
+/// default) gave boxes 2–20 times the thesis's, which the published TD3 settings did not learn
+/// within 30 000 steps on two of four added arms (`results/derived-tasks/`).
 pub const BOX_FRACTION: f64 = 0.25;
 
 /// Which tasks to derive.
