@@ -250,7 +250,11 @@ fn task_errors_name_the_file_and_key() {
         (
             text.clone(),
             "e3",
-            &["robots/bad.toml", "no task `e3`", "e1, e2"],
+            &[
+                "robots/bad.toml",
+                "no task `e3`",
+                "e1, e1_derived, e2, e2_derived",
+            ],
         ),
     ];
     for (text, task, needles) in cases {
@@ -271,7 +275,15 @@ fn whole_robot_files_load_through_every_layer() {
             armgym_env::load_robot_with_tasks(&robot_file(name)).unwrap_or_else(|e| panic!("{e}"));
         assert!(robot.dof() >= 4 && !model.is_empty());
         let names: Vec<&str> = tasks.iter().map(|t| t.name.as_str()).collect();
-        assert_eq!(names, ["e1", "e2"], "{name}");
+        // The thesis's tasks and those `armgym task derive --suffix _derived` wrote (IRB
+        // 14000 right and Epson LS3 have no derived E2), in name order.
+        let thesis: Vec<&str> = names
+            .iter()
+            .copied()
+            .filter(|n| !n.ends_with("_derived"))
+            .collect();
+        assert_eq!(thesis, ["e1", "e2"], "{name}");
+        assert!(names.contains(&"e1_derived"), "{name}: {names:?}");
     }
     // An unknown top-level key is still rejected, naming it.
     let dir = temp_dir("unknown-key");
