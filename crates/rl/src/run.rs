@@ -242,6 +242,7 @@ fn train_on_this_thread(
         criterion: criterion(resolved, &spec),
         her: resolved.run.her,
         save_replay: t.save_replay,
+        stop_at_criterion: t.stop_at_criterion,
         csv: resolved.run.logging.csv,
         tensorboard: resolved.run.logging.tensorboard,
         progress,

@@ -22,6 +22,7 @@
 //! log_interval = 10          # episodes between logged rows (SB3 log_interval)
 //! criterion = 0.98           # success-rate criterion of the summary (default 0.98 E1, 0.80 E2)
 //! save_replay = true         # replay buffer and running episodes in checkpoints: exact resume
+//! stop_at_criterion = false  # end the run at the first logged row at the criterion
 //! [logging]
 //! dir = "results"
 //! tensorboard = true
@@ -107,6 +108,10 @@ pub struct TrainingConfig {
     /// transition of E1/E2 (13 MB after 100 000 steps); false keeps checkpoints small, and a
     /// resume then starts with an empty buffer and new episodes.
     pub save_replay: bool,
+    /// End the run at the first logged row whose success rate (the last 100 episodes) is at
+    /// the criterion, after that round's updates, instead of at `total_timesteps`, which
+    /// stays the limit. false (the published runs train their full length).
+    pub stop_at_criterion: bool,
 }
 
 impl Default for TrainingConfig {
@@ -122,6 +127,7 @@ impl Default for TrainingConfig {
             log_interval: 10,
             criterion: None,
             save_replay: true,
+            stop_at_criterion: false,
         }
     }
 }

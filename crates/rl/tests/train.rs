@@ -385,3 +385,40 @@ fn a_damaged_environment_state_is_an_error_naming_the_file() {
     assert!(err.contains("q"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `stop_at_criterion` ends the run at the first logged row at the criterion (here 0, so the
+/// first row), after that round's updates; without it the same run trains its full length.
+#[test]
+fn stop_at_criterion_ends_the_run_at_the_first_row_at_the_criterion() {
+    let run_with = |stop: bool| {
+        let mut sets = small(3);
+        sets.extend([
+            "training.criterion=0.0".to_string(),
+            "training.eval_every=0".into(),
+            "training.checkpoint_every=0".into(),
+            format!("training.stop_at_criterion={stop}"),
+        ]);
+        let resolved = load("ur3_e1_td3.toml", &sets);
+        let dir =
+            std::env::temp_dir().join(format!("armgym-rl-stop-{stop}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let s = run::train(&resolved, &dir, false, false).unwrap();
+        let csv = std::fs::read_to_string(dir.join("progress.csv")).unwrap();
+        let rows: Vec<String> = csv.lines().skip(1).map(str::to_string).collect();
+        (s, rows)
+    };
+    let (stopped, rows) = run_with(true);
+    assert_eq!(stopped.rows, 1, "{rows:?}");
+    assert_eq!(rows.len(), 1);
+    let first: u64 = rows[0].split(',').next().unwrap().parse().unwrap();
+    assert_eq!(stopped.first_step_at_criterion, Some(first));
+    // The round that logged the row finishes (an episode, then its updates), nothing more.
+    assert!(stopped.total_timesteps >= first && stopped.total_timesteps < 400);
+    let (full, rows) = run_with(false);
+    assert!(full.total_timesteps >= 400 && rows.len() > 1);
+    assert_eq!(
+        full.first_step_at_criterion,
+        Some(first),
+        "same run up to the stop"
+    );
+}

@@ -47,6 +47,8 @@ pub struct TrainerConfig {
     pub her: Option<HerConfig>,
     /// Replay buffer in checkpoints.
     pub save_replay: bool,
+    /// End at the first logged row at the criterion.
+    pub stop_at_criterion: bool,
     /// Write CSV logs.
     pub csv: bool,
     /// Write TensorBoard events.
@@ -158,8 +160,8 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
         &self.state
     }
 
-    /// Runs until `total_timesteps` and returns the summary (also written to
-    /// `summary.json`).
+    /// Runs until `total_timesteps` (with `stop_at_criterion`, until the first logged row at
+    /// the criterion, if sooner) and returns the summary (also written to `summary.json`).
     pub fn train(&mut self) -> Result<TrainSummary, TrainError> {
         self.train_with_hooks(&mut NoHooks)
     }
@@ -184,7 +186,7 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
         let total = self.config.total_timesteps;
         let bar = progress_bar(self.config.progress, total, self.state.num_timesteps);
         let updates_before = self.agent.update_times();
-        while self.state.num_timesteps < total {
+        while self.state.num_timesteps < total && !self.stop_now() {
             // Collect `train_freq` steps or episodes,
             let (steps, episodes) = self.collect(&mut rollout, schedule, &clock, &bar, hooks)?;
             let trains = self.state.num_timesteps as usize > schedule.learning_starts;
@@ -226,6 +228,17 @@ impl<'a, E: EpisodeEnv> Trainer<'a, E> {
         hooks.on_checkpoint(&path, self.state.num_timesteps);
         self.checkpointer.save_policy(&*self.agent)?;
         self.finish(&clock, elapsed, updates_before)
+    }
+
+    /// With `stop_at_criterion`: whether a logged row has reached the criterion (so a resumed
+    /// run that had reached it trains no further).
+    fn stop_now(&self) -> bool {
+        self.config.stop_at_criterion
+            && self
+                .state
+                .rows
+                .iter()
+                .any(|r| r.success_rate >= self.config.criterion)
     }
 
     /// One collection round: vectorised steps until `train_freq` steps or episodes are done,
