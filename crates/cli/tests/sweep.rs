@@ -476,3 +476,57 @@ fn bad_sweep_files_exit_2_naming_the_file_and_the_key() {
     assert!(!out.join("slurm").exists(), "--dry-run wrote the script");
     let _ = std::fs::remove_dir_all(&b);
 }
+
+/// Runs with `training.stop_at_criterion` end at their criterion (here 0: the first logged
+/// row), short of the sweep's steps, and still count as done: predicted, reported, never run
+/// again.
+#[test]
+fn runs_that_stop_at_their_criterion_are_done() {
+    let b = base("stop");
+    let out = b.join("out");
+    let file = smoke_file(&b, &out, &|t: String| {
+        t.replace(
+            "log_interval = 2\n",
+            "log_interval = 2\nstop_at_criterion = true\ncriterion = 0.0\n",
+        )
+    });
+    let o = sweep(&file, &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    let dirs = run_dirs(&out);
+    assert_eq!(dirs.len(), 4, "{dirs:?}");
+    for d in &dirs {
+        let s = summary(d);
+        let steps = s["total_timesteps"].as_u64().unwrap();
+        assert!(steps < 400, "{}: {steps} steps", d.display());
+        assert_eq!(s["rows"], 1, "{}", d.display());
+        assert!(d.join("eval_prediction.txt").exists(), "{}", d.display());
+    }
+    let again = sweep(&file, &[]);
+    assert!(again.status.success(), "{}", text(&again));
+    assert!(!text(&again).contains("starting"), "{}", text(&again));
+    let status = sweep(&file, &["--status"]);
+    // Four rows, each at the step its run stopped at.
+    let st = text(&status);
+    let rows: Vec<&str> = st
+        .lines()
+        .filter(|l| l.contains(" done ") && l.contains("/400"))
+        .collect();
+    assert_eq!(rows.len(), 4, "{st}");
+    assert!(rows.iter().all(|l| !l.contains(" 400/400")), "{st}");
+    let report = armgym()
+        .args(["report"])
+        .arg(&out)
+        .arg("--out")
+        .arg(b.join("report"))
+        .output()
+        .unwrap();
+    assert!(report.status.success(), "{}", text(&report));
+    let runs = std::fs::read_to_string(b.join("report/runs.csv")).unwrap();
+    for d in &dirs {
+        let d = d.display().to_string();
+        assert!(
+            runs.contains(&format!(",{d},")),
+            "{d} not reported:\n{runs}"
+        );
+    }
+}

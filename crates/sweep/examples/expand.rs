@@ -24,7 +24,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let shares: Vec<f64> = runs
         .iter()
-        .filter_map(|r| state::read_summary(&r.dir, r.total_timesteps()))
+        .filter_map(|r| state::read_summary(&r.dir, r.total_timesteps(), r.stops_at_criterion()))
         .map(|s| s.fraction_at_criterion)
         .collect();
     if shares.is_empty() {

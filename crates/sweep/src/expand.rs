@@ -37,6 +37,11 @@ impl Run {
         self.resolved.run.training.total_timesteps
     }
 
+    /// Whether the run ends at its criterion (`training.stop_at_criterion`).
+    pub fn stops_at_criterion(&self) -> bool {
+        self.resolved.run.training.stop_at_criterion
+    }
+
     /// Whether the agent keeps a target actor (DDPG, TD3), so the prediction test also runs
     /// with it.
     pub fn has_target_actor(&self) -> bool {

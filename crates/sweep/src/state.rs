@@ -64,11 +64,15 @@ pub struct FailRecord {
     pub stderr_tail: String,
 }
 
-/// A complete training summary of at least `steps` steps, if the file holds one.
-pub fn read_summary(run_dir: &Path, steps: u64) -> Option<TrainSummary> {
+/// A complete training summary, if the file holds one: of at least `steps` steps, or, for a
+/// run with `training.stop_at_criterion` (`stops_at_criterion`), one that reached its criterion
+/// before (the summary is written when a run ends, so one at the criterion is a stopped run).
+pub fn read_summary(run_dir: &Path, steps: u64, stops_at_criterion: bool) -> Option<TrainSummary> {
     let text = std::fs::read_to_string(run_dir.join("summary.json")).ok()?;
     let s: TrainSummary = serde_json::from_str(&text).ok()?;
-    (s.total_timesteps >= steps && s.steps_per_s.is_finite()).then_some(s)
+    let long_enough =
+        s.total_timesteps >= steps || (stops_at_criterion && s.first_step_at_criterion.is_some());
+    (long_enough && s.steps_per_s.is_finite()).then_some(s)
 }
 
 /// The JSON object of a prediction file (`armgym eval`'s output: JSON, then Markdown rows),
@@ -167,7 +171,7 @@ pub fn inspect(run: &Run) -> RunState {
             RunState::Fresh
         };
     }
-    let trained = read_summary(dir, run.total_timesteps()).is_some();
+    let trained = read_summary(dir, run.total_timesteps(), run.stops_at_criterion()).is_some();
     if trained && predictions_complete(run) {
         return RunState::Done;
     }

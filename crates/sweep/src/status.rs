@@ -18,7 +18,11 @@ pub fn status_table(runs: &[Run]) -> String {
         };
         *counts.entry(word).or_default() += 1;
         let step = if st == RunState::Done {
-            r.total_timesteps()
+            // A run that stopped at its criterion shows where it stopped.
+            state::read_summary(&r.dir, r.total_timesteps(), r.stops_at_criterion())
+                .map_or(r.total_timesteps(), |s| {
+                    s.total_timesteps.min(r.total_timesteps())
+                })
         } else {
             state::logged_step(&r.dir).min(r.total_timesteps())
         };

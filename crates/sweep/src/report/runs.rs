@@ -171,9 +171,17 @@ pub fn read_run(dir: &Path) -> Result<std::result::Result<RunRecord, String>> {
         .and_then(toml::Value::as_integer)
         .unwrap_or(0)
         .max(0) as u64;
-    let Some(summary) = state::read_summary(dir, steps) else {
+    let stops = get(&doc, "training", "stop_at_criterion")
+        .and_then(toml::Value::as_bool)
+        .unwrap_or(false);
+    let Some(summary) = state::read_summary(dir, steps, stops) else {
         return Ok(Err(format!(
-            "summary.json missing, unreadable or short of {steps} steps"
+            "summary.json missing, unreadable or short of {steps} steps{}",
+            if stops {
+                " without reaching its criterion"
+            } else {
+                ""
+            }
         )));
     };
     let Some(online) = state::read_prediction(&dir.join(PREDICTION_FILE), "online") else {
