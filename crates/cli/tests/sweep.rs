@@ -529,4 +529,15 @@ fn runs_that_stop_at_their_criterion_are_done() {
             "{d} not reported:\n{runs}"
         );
     }
+    // A run directory written before a key existed (here: without `logging.csv`, at its
+    // default) still holds this sweep's run.
+    for d in &dirs {
+        let c = d.join("config.toml");
+        let text = std::fs::read_to_string(&c).unwrap();
+        assert!(text.contains("\ncsv = true\n"), "{text}");
+        std::fs::write(&c, text.replace("\ncsv = true\n", "\n")).unwrap();
+    }
+    let status = sweep(&file, &["--status"]);
+    assert!(status.status.success(), "{}", text(&status));
+    assert!(text(&status).contains("done 4"), "{}", text(&status));
 }

@@ -146,7 +146,12 @@ pub fn check_config(run: &Run) -> Result<()> {
         // restarts (see `inspect`).
         return Ok(());
     };
-    match first_difference(&doc, &run.resolved.document, "") {
+    // Resolved again by today's schema, so a key added since the run was written (at its
+    // default) is no difference; a file that no longer resolves is compared as it stands.
+    let stored = armgym_rl::run::resolve(doc.clone(), &file)
+        .map(|r| r.document)
+        .unwrap_or(doc);
+    match first_difference(&stored, &run.resolved.document, "") {
         None => Ok(()),
         Some(key) => Err(SweepError::Input(format!(
             "{}: holds a run with another configuration (key `{key}` differs from the sweep's \
