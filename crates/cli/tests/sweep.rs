@@ -529,6 +529,13 @@ fn runs_that_stop_at_their_criterion_are_done() {
             "{d} not reported:\n{runs}"
         );
     }
+    // Wall time to the criterion is reported, not censored: every run reached it.
+    let first_times: Vec<&str> = runs
+        .lines()
+        .filter(|l| l.contains(",first_time,"))
+        .collect();
+    assert_eq!(first_times.len(), 4, "{runs}");
+    assert!(first_times.iter().all(|l| l.ends_with(",false")), "{runs}");
     // A run directory written before a key existed (here: without `logging.csv`, at its
     // default) still holds this sweep's run.
     for d in &dirs {

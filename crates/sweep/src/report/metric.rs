@@ -34,8 +34,9 @@ const fn m(key: &'static str, label: &'static str, better: Better, decimals: usi
 }
 
 /// The training metrics, from `summary.json` and `progress.csv`.
-pub const TRAINING: [Metric; 8] = [
+pub const TRAINING: [Metric; 9] = [
     m("first_step", "first step at criterion", Better::Lower, 0),
+    m("first_time", "wall time to criterion [s]", Better::Lower, 1),
     m(
         "fraction_at_criterion",
         "share of rows at criterion",

@@ -214,6 +214,11 @@ pub fn read_run(dir: &Path) -> Result<std::result::Result<RunRecord, String>> {
         Some(s) => put("first_step", Some(s as f64), false),
         None => put("first_step", Some(summary.total_timesteps as f64), true),
     }
+    // Wall time to the criterion, censored at the run's whole time where it was not reached.
+    match summary.first_time_at_criterion_s {
+        Some(t) => put("first_time", Some(t), false),
+        None => put("first_time", Some(summary.elapsed_s), true),
+    }
     put(
         "fraction_at_criterion",
         Some(summary.fraction_at_criterion),
