@@ -151,7 +151,7 @@ fn bench_env_rejects_bad_input_with_exit_2() {
         "--out",
         s(&out),
     ]);
-    input_error(&o, &["e7", "e1, e2"]);
+    input_error(&o, &["e7", "e1, e1_derived, e2, e2_derived"]);
     let o = armgym(&["bench", "env", "--envs", "0", "--out", s(&out)]);
     input_error(&o, &["--envs"]);
     assert!(!out.exists(), "no report for failed runs");

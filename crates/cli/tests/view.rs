@@ -202,7 +202,7 @@ fn bad_input_exits_2_naming_what_is_wrong() {
     );
     input_error(
         &armgym(&["view", path_str(&robot_file("ur3")), "--task", "e9"]),
-        &["--task e9", "e1, e2"],
+        &["--task e9", "e1, e1_derived, e2, e2_derived"],
     );
     input_error(
         &armgym(&[

@@ -195,7 +195,10 @@ fn experiments_ignore_agent_sections_and_reject_other_keys() {
     let text = format!("[robot]\nfile = {robot:?}\n[environment]\ntask = \"e7\"\n");
     let exp = Experiment::parse(&text, &dir.join("x.toml")).unwrap_or_else(|e| panic!("{e}"));
     let m = exp.spec().map(|_| ()).unwrap_err().to_string();
-    assert!(m.contains("e7") && m.contains("e1, e2"), "{m}");
+    assert!(
+        m.contains("e7") && m.contains("e1, e1_derived, e2, e2_derived"),
+        "{m}"
+    );
 }
 
 /// The E2 obstacle is checked grown by `obstacle_margin` per side: UR3's sphere (radius
