@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Markdown table of sweep runs on derived tasks: training summary and the prediction test of
+"""Markdown table of runs (sweep outputs or run directories): training summary and the prediction test of
 both actors beside the straight-line controller on the same 100 targets.
 
-    python3 results/derived-tasks/runs_table.py results/sweeps/new_arms [more sweep outputs]
+    python3 results/derived-tasks/runs_table.py results/sweeps/new_arms [more outputs or run dirs]
 """
 import glob
 import json
@@ -38,7 +38,12 @@ def main():
     )
     print("|---|---|---|---:|---:|---:|---:|---:|---|---|---|")
     for root in sys.argv[1:]:
-        for d in sorted(glob.glob(os.path.join(root, "*", "*", "seed*"))):
+        # A sweep's output (<out>/<experiment>/<variant>/seed<S>) or a run directory itself.
+        if os.path.isfile(os.path.join(root, "summary.json")):
+            dirs = [root]
+        else:
+            dirs = sorted(glob.glob(os.path.join(root, "*", "*", "seed*")))
+        for d in dirs:
             if not os.path.isfile(os.path.join(d, "summary.json")):
                 continue
             with open(os.path.join(d, "summary.json")) as f:
