@@ -97,6 +97,7 @@ mod algorithms;
 mod buffers;
 mod error;
 mod goal_env;
+mod kernels;
 mod logging;
 mod nets;
 #[cfg(test)]

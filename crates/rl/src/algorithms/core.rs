@@ -14,6 +14,7 @@ use crate::algorithms::noise::{explore, fill_uniform};
 use crate::algorithms::{Schedule, UpdateTimes};
 use crate::buffers::replay::Batch;
 use crate::error::{Result, RlError};
+use crate::kernels::scratch::concat_columns;
 use crate::nets::tensors::{column, matrix};
 use crate::record::write_atomic;
 use crate::rng::{rng_from_seed, AgentRng, RngState};
@@ -258,7 +259,6 @@ impl AgentState {
 /// (`B × 1`).
 pub(crate) struct BatchTensors {
     pub obs: Tensor<2>,
-    pub actions: Tensor<2>,
     pub rewards: Tensor<2>,
     pub next_obs: Tensor<2>,
     pub not_terminated: Tensor<2>,
@@ -267,7 +267,7 @@ pub(crate) struct BatchTensors {
 impl BatchTensors {
     /// Copies `batch` to `device`, clipping observations to `±obs_clip` when set.
     pub fn new(batch: &Batch, obs_clip: Option<f64>, device: &Device) -> Self {
-        let (b, o, a) = (batch.len, batch.obs_dim, batch.act_dim);
+        let (b, o) = (batch.len, batch.obs_dim);
         let clip = |t: Tensor<2>| match obs_clip {
             Some(c) => t.clamp(-c as f32, c as f32),
             None => t,
@@ -275,10 +275,50 @@ impl BatchTensors {
         let not_terminated: Vec<f32> = batch.terminated.iter().map(|d| 1.0 - d).collect();
         Self {
             obs: clip(matrix(&batch.obs, b, o, device)),
-            actions: matrix(&batch.actions, b, a, device),
             rewards: column(&batch.rewards, device),
             next_obs: clip(matrix(&batch.next_obs, b, o, device)),
             not_terminated: column(&not_terminated, device),
+        }
+    }
+}
+
+/// A minibatch's network inputs on the host, for the fused passes ([`crate::kernels`]):
+/// observations clipped as [`BatchTensors`] clips them (the same values), and the critics'
+/// input `[s, a]`.
+pub(crate) struct BatchRows {
+    /// `s`, `B × obs_dim`.
+    pub obs: Vec<f32>,
+    /// `s'`, `B × obs_dim`.
+    pub next_obs: Vec<f32>,
+    /// `[s, a]`, `B × (obs_dim + act_dim)`.
+    pub critic_input: Vec<f32>,
+}
+
+impl BatchRows {
+    /// `batch`'s rows, observations clipped to `±obs_clip` when set.
+    pub fn new(batch: &Batch, obs_clip: Option<f64>) -> Self {
+        let clip = |values: &[f32]| -> Vec<f32> {
+            match obs_clip {
+                Some(c) => {
+                    let c = c as f32;
+                    values.iter().map(|v| v.clamp(-c, c)).collect()
+                }
+                None => values.to_vec(),
+            }
+        };
+        let obs = clip(&batch.obs);
+        let mut critic_input = Vec::new();
+        concat_columns(
+            &mut critic_input,
+            &obs,
+            batch.obs_dim,
+            &batch.actions,
+            batch.act_dim,
+        );
+        Self {
+            next_obs: clip(&batch.next_obs),
+            obs,
+            critic_input,
         }
     }
 }
@@ -326,7 +366,8 @@ pub(crate) fn finite_value(
     }
 }
 
-/// A `rows × cols` matrix of independent `N(0, σ²)` samples from `rng` on `device`.
+/// A `rows × cols` matrix of independent `N(0, σ²)` samples from `rng` on `device`: the
+/// values of [`normal_values`].
 pub(crate) fn normal_matrix(
     rng: &mut AgentRng,
     rows: usize,
@@ -334,11 +375,15 @@ pub(crate) fn normal_matrix(
     sigma: f64,
     device: &Device,
 ) -> Tensor<2> {
+    matrix(&normal_values(rng, rows * cols, sigma), rows, cols, device)
+}
+
+/// `n` independent `N(0, σ²)` samples from `rng`, in the order they are drawn.
+pub(crate) fn normal_values(rng: &mut AgentRng, n: usize, sigma: f64) -> Vec<f32> {
     use rand::Rng;
-    let values: Vec<f32> = (0..rows * cols)
+    (0..n)
         .map(|_| sigma as f32 * rng.sample::<f32, _>(StandardNormal))
-        .collect();
-    matrix(&values, rows, cols, device)
+        .collect()
 }
 
 /// Number of rows of a row-major buffer of `len` values with `dim` per row, checked.

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::algorithms::config::{common_settings, require, AgentConfig, CommonSettings};
 use crate::algorithms::core::{
     agent_from_core, algorithm_from_core, check_batch, finite_loss, finite_value, normal_matrix,
-    AgentCore, BatchTensors, Lap,
+    AgentCore, BatchRows, BatchTensors, Lap,
 };
 use crate::algorithms::lr_schedule::LrSchedule;
 use crate::algorithms::{ActorWeights, Agent, Losses, OffPolicyAlgorithm, TrainFreq};
@@ -321,19 +321,20 @@ impl OffPolicyAlgorithm for Sac {
         let (next_actions, next_log_prob) = split_columns(next, m);
         let next_q =
             nets.critic_target.min_q(b.next_obs, next_actions) - next_log_prob.mul_scalar(alpha);
-        let y = (b.rewards + b.not_terminated * next_q.mul_scalar(c.gamma)).autodiff();
+        let y = b.rewards + b.not_terminated * next_q.mul_scalar(c.gamma);
         core.times.targets_s += clock.lap();
 
         // Eq. 4.27, critic loss J_Q = ½ Σ_i mean (Q_i(s, a) − y)².
         // (The heads step in parallel, each on its own term: Critic::fit.)
-        let obs = b.obs.clone().autodiff();
+        let mut y_values = vec![0.0f32; rows];
+        write_into(y, &mut y_values);
         let critic_value = nets.critic.fit(
             &mut nets.critic_optims,
-            (obs, b.actions.autodiff()),
-            y,
+            &BatchRows::new(batch, c.obs_clip).critic_input,
+            &y_values,
             0.5,
             lr,
-            |loss| finite_loss(loss, "SAC", "critic", step),
+            |loss| finite_value(loss, "SAC", "critic", step),
         )?;
         core.times.critic_s += clock.lap();
 

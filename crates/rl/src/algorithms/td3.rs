@@ -11,20 +11,20 @@ use serde::{Deserialize, Serialize};
 
 use crate::algorithms::config::{common_settings, require, AgentConfig, CommonSettings};
 use crate::algorithms::core::{
-    agent_from_core, algorithm_from_core, check_batch, finite_loss, finite_value, normal_matrix,
-    AgentCore, BatchTensors, Lap,
+    agent_from_core, algorithm_from_core, check_batch, finite_value, normal_values, AgentCore,
+    BatchRows, Lap,
 };
 use crate::algorithms::lr_schedule::LrSchedule;
 use crate::algorithms::{ActorWeights, Agent, Losses, OffPolicyAlgorithm, TrainFreq};
 use crate::buffers::replay::Batch;
 use crate::error::Result;
+use crate::kernels::scratch::concat_columns;
 use crate::nets::actor::Actor;
 use crate::nets::actor_critic::ActorCriticNets;
 use crate::nets::adam::step_in_place;
 use crate::nets::critic::Critic;
 use crate::nets::mlp::NetArch;
 use crate::nets::tensors::{matrix, write_into};
-use crate::parallel::halves;
 
 /// TD3 hyperparameters. [`Default`] gives SB3 2.2.1's defaults; [`Td3Config::thesis`] the
 /// published runs' settings (THESIS_CODE §2.1).
@@ -250,42 +250,41 @@ impl OffPolicyAlgorithm for Td3 {
         check_batch(batch, self.core.obs_dim, self.core.act_dim)?;
         let (c, core, nets) = (&self.config, &mut self.core, &mut self.nets);
         let (step, name, lr) = (core.next_step(), core.name, core.lr.rate());
-        let b = BatchTensors::new(batch, c.obs_clip, &nets.inner);
+        let b = BatchRows::new(batch, c.obs_clip);
+        let (rows, m) = (batch.len, core.act_dim);
         let mut clock = Lap::start();
 
-        // (μ'(s') on the batch's two halves side by side: halves.rs.)
-        let actor_target = nets.target_actor();
-        let next_mu = halves::map_rows(b.next_obs.clone(), |s| actor_target.forward(s));
+        // (μ'(s') on the batch's two halves side by side; every pass here is the fused one of
+        // kernels/, the values of Burn's graph to f32 rounding.)
+        let mut next_actions = nets.target_actions(&b.next_obs, rows);
         // Eq. 4.25, target policy smoothing: ã = clip(μ'(s') + clip(ε, −c, c), −1, 1), ε ~ N(0, σ̃).
         // DDPG (Eq. 4.24) has σ̃ = 0: ã = μ'(s'), no noise drawn.
-        let next_actions = if c.target_policy_noise > 0.0 {
-            let noise = normal_matrix(
-                &mut core.rng,
-                batch.len,
-                core.act_dim,
-                c.target_policy_noise,
-                &nets.inner,
-            )
-            .clamp(-c.target_noise_clip as f32, c.target_noise_clip as f32);
-            (next_mu + noise).clamp(-1.0, 1.0)
-        } else {
-            next_mu
-        };
+        if c.target_policy_noise > 0.0 {
+            let noise = normal_values(&mut core.rng, rows * m, c.target_policy_noise);
+            let clip = c.target_noise_clip as f32;
+            for (a, e) in next_actions.iter_mut().zip(noise) {
+                *a = (*a + e.clamp(-clip, clip)).clamp(-1.0, 1.0);
+            }
+        }
         // Eq. 4.26, clipped double Q: y = r + γ (1 − d) min_i Q'_i(s', ã).
-        let next_q = nets.critic_target.min_q(b.next_obs, next_actions);
-        let y = (b.rewards + b.not_terminated * next_q.mul_scalar(c.gamma)).autodiff();
+        let mut next_input = Vec::new();
+        concat_columns(&mut next_input, &b.next_obs, core.obs_dim, &next_actions, m);
+        let next_q = nets.critic_target.min_q_rows(&next_input, rows);
+        let gamma = c.gamma as f32;
+        let y: Vec<f32> = (0..rows)
+            .map(|i| batch.rewards[i] + (1.0 - batch.terminated[i]) * (next_q[i] * gamma))
+            .collect();
         core.times.targets_s += clock.lap();
 
         // Critic loss Σ_i mean (Q_i(s, a) − y)², one Adam step on every critic.
         // (The heads step in parallel, each on its own term: Critic::fit.)
-        let (obs, actions) = (b.obs.autodiff(), b.actions.autodiff());
         let critic_value = nets.critic.fit(
             &mut nets.critic_optims,
-            (obs.clone(), actions),
-            y,
+            &b.critic_input,
+            &y,
             1.0,
             lr,
-            |loss| finite_loss(loss, name, "critic", step),
+            |loss| finite_value(loss, name, "critic", step),
         )?;
         core.times.critic_s += clock.lap();
 
@@ -293,7 +292,7 @@ impl OffPolicyAlgorithm for Td3 {
         let mut actor_value = None;
         if step.is_multiple_of(c.policy_delay) {
             // (As two half-batch terms side by side: ActorCriticNets::actor_loss_gradient.)
-            let (value, grads) = nets.actor_loss_gradient(obs, c.action_l2);
+            let (value, grads) = nets.actor_loss_gradient(&b.obs, rows, c.action_l2);
             actor_value = Some(finite_value(value, name, "actor", step)?);
             step_in_place(&mut nets.actor_optim, lr, &mut nets.actor, grads);
             core.times.actor_s += clock.lap();

@@ -6,9 +6,14 @@ use std::path::Path;
 
 use burn::module::Module;
 use burn::optim::{GradientsParams, ModuleOptimizer};
-use burn::tensor::{Device, Tensor};
+use burn::tensor::Device;
 
 use crate::error::{Result, RlError};
+use crate::kernels::backward::{backward, Wanted};
+use crate::kernels::forward::{forward, sized};
+use crate::kernels::grads::{sum_terms, MlpGrads};
+use crate::kernels::scratch::{concat_columns, with_scratch};
+use crate::kernels::view::MlpView;
 use crate::nets::actor::Actor;
 use crate::nets::adam::FusedAdam;
 use crate::nets::critic::Critic;
@@ -263,27 +268,108 @@ impl ActorCriticNets<Actor> {
             .expect("DDPG and TD3 are built with a target actor")
     }
 
-    /// The deterministic policy gradient's actor loss `−mean Q_1(s, μ(s)) (+ λ·mean μ(s)²)`
-    /// (DDPG and TD3, SB3's `actor_loss`) for the batch's observations `obs` (on the autodiff
-    /// device), its value and its gradient with respect to the actor, the critic held constant.
-    /// Computed as two half-batch terms side by side, each batch mean a sum divided by the
-    /// whole batch size ([`halves::loss_gradient`]). `action_l2` is λ; 0 leaves the term out.
-    pub fn actor_loss_gradient(&self, obs: Tensor<2>, action_l2: f64) -> (f32, GradientsParams) {
-        let critic = self.critic.clone().no_grad();
-        halves::loss_gradient(&self.actor, obs, &self.device, |actor, s, batch| {
-            let pi = actor.forward(s.clone());
-            let mut loss = critic.q1(s, pi.clone()).sum().div_scalar(batch).neg();
-            if action_l2 > 0.0 {
-                let per_action = batch * pi.dims()[1] as f32;
-                loss = loss
-                    + pi.square()
-                        .sum()
-                        .div_scalar(per_action)
-                        .mul_scalar(action_l2);
-            }
-            loss
+    /// `μ'(s)` of the target actor for the `rows` rows of `obs` (`rows × act_dim`), by the fused
+    /// forward pass ([`crate::kernels`]) on the batch's two halves side by side (rows are
+    /// independent: the numbers of one call, whatever the thread count).
+    pub fn target_actions(&self, obs: &[f32], rows: usize) -> Vec<f32> {
+        let view = MlpView::of(&self.target_actor().net);
+        halves::map_row_slices(obs, rows, |x, n| {
+            with_scratch(|s| {
+                forward(&view, x, n, &mut s.actor)
+                    .iter()
+                    .map(|v| v.tanh())
+                    .collect()
+            })
         })
     }
+
+    /// The deterministic policy gradient's actor loss `−mean Q_1(s, μ(s)) (+ λ·mean μ(s)²)`
+    /// (DDPG and TD3, SB3's `actor_loss`) for the batch's observations `obs` (`rows ×
+    /// obs_dim`), its value and its gradient with respect to the actor, the critic held
+    /// constant (its parameters get no gradient). Computed by the fused passes
+    /// ([`crate::kernels`]) as two half-batch terms side by side, each batch mean a sum divided
+    /// by the whole batch size, the gradients summed first half + second half
+    /// ([`halves::map_halves`]). `action_l2` is λ; 0 leaves the term out.
+    pub fn actor_loss_gradient(
+        &self,
+        obs: &[f32],
+        rows: usize,
+        action_l2: f64,
+    ) -> (f32, GradientsParams) {
+        let (actor, q1) = (
+            MlpView::of(&self.actor.net),
+            MlpView::of(&self.critic.q_nets[0]),
+        );
+        let obs_dim = actor.d_in();
+        let terms = halves::map_halves(rows, |range| {
+            let s = &obs[range.start * obs_dim..range.end * obs_dim];
+            actor_term(&actor, &q1, s, range.len(), rows, action_l2 as f32)
+        });
+        drop((actor, q1));
+        let (value, grads) = sum_terms(terms);
+        (value, grads.into_params(&self.actor.net))
+    }
+}
+
+/// The term of `−mean Q_1(s, μ(s)) + λ·mean μ(s)²` for `n` rows `s` of a batch of `batch` rows,
+/// and its gradient with respect to the actor's parameters: `μ = tanh(actor(s))`, the critic's
+/// input gradient at `[s, μ]` carried back through tanh into the actor.
+fn actor_term(
+    actor: &MlpView,
+    q1: &MlpView,
+    s: &[f32],
+    n: usize,
+    batch: usize,
+    action_l2: f32,
+) -> (f32, MlpGrads) {
+    let (obs_dim, act_dim) = (actor.d_in(), actor.d_out());
+    with_scratch(|scratch| {
+        let pre = forward(actor, s, n, &mut scratch.actor);
+        let pi: Vec<f32> = pre.iter().map(|v| v.tanh()).collect();
+        concat_columns(&mut scratch.input, s, obs_dim, &pi, act_dim);
+        let q = forward(q1, &scratch.input, n, &mut scratch.critic);
+        let b = batch as f32;
+        let mut value = -(q.iter().sum::<f32>() / b);
+        scratch.critic.output_grad(1).fill(-1.0 / b);
+        backward(
+            q1,
+            &scratch.input,
+            &mut scratch.critic,
+            Wanted {
+                params: false,
+                input: true,
+            },
+            &mut scratch.input_grad,
+        );
+        let width = obs_dim + act_dim;
+        let per_action = b * act_dim as f32;
+        if action_l2 > 0.0 {
+            value += pi.iter().map(|p| p * p).sum::<f32>() / per_action * action_l2;
+        }
+        let d_pre = sized(&mut scratch.actor.deltas[0], n * act_dim);
+        for r in 0..n {
+            for j in 0..act_dim {
+                let p = pi[r * act_dim + j];
+                let mut d = scratch.input_grad[r * width + obs_dim + j];
+                if action_l2 > 0.0 {
+                    d += 2.0 * p / per_action * action_l2;
+                }
+                d_pre[r * act_dim + j] = d * (1.0 - p * p);
+            }
+        }
+        let grads = backward(
+            actor,
+            s,
+            &mut scratch.actor,
+            Wanted {
+                params: true,
+                input: false,
+            },
+            &mut scratch.input_grad,
+        )
+        .expect("parameter gradients were asked for");
+        (value, grads)
+    })
 }
 
 #[cfg(test)]
@@ -304,6 +390,69 @@ mod tests {
                 v
             })
             .collect()
+    }
+
+    /// The fused actor step's loss and gradient equal Burn's graph of the same loss
+    /// `−mean Q_1(s, μ(s)) + λ·mean μ(s)²` on the whole batch (odd, so the halves differ in
+    /// size) to f32 rounding, on one thread and on two (bit-identical between them); the target
+    /// actor's fused forward pass equals Burn's `Actor::forward`.
+    #[test]
+    fn fused_actor_step_equals_burns_graph() {
+        use burn::tensor::{Distribution, Tensor};
+        let arch = NetArch::relu(&[24, 16]);
+        let mut rng = rng_from_seed(8);
+        let nets =
+            ActorCriticNets::<Actor>::new(5, 3, 2, &arch, 1e-8, true, &Device::flex(), &mut rng);
+        let rows = 13;
+        let s = Tensor::<2>::random([rows, 5], Distribution::Uniform(-1.0, 1.0), &nets.inner);
+        let obs = to_vec(s.clone());
+        let action_l2 = 0.7;
+
+        let critic = nets.critic.clone().no_grad();
+        let pi = nets.actor.forward(s.clone().autodiff());
+        let loss = critic.q1(s.clone().autodiff(), pi.clone()).mean().neg()
+            + pi.square().mean().mul_scalar(action_l2);
+        let want_value = loss.clone().into_scalar::<f32>();
+        let want = GradientsParams::from_grads(loss.backward(), &nets.actor);
+
+        let mut got = Vec::new();
+        for threads in [1, 2] {
+            let pool = armgym_env::rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let (value, grads) = pool.install(|| nets.actor_loss_gradient(&obs, rows, action_l2));
+            assert!(
+                (value - want_value).abs() <= 1e-6 * want_value.abs().max(1.0),
+                "{value} vs {want_value}"
+            );
+            let mut all = vec![value];
+            for layer in &nets.actor.net.layers {
+                let (w, b) = (layer.weight.id, layer.bias.as_ref().unwrap().id);
+                let (gw, ww) = (
+                    to_vec(grads.get::<2>(w).unwrap()),
+                    to_vec(want.get::<2>(w).unwrap()),
+                );
+                let (gb, wb) = (
+                    to_vec(grads.get::<1>(b).unwrap()),
+                    to_vec(want.get::<1>(b).unwrap()),
+                );
+                let scale = ww.iter().chain(&wb).fold(1e-3f32, |m, v| m.max(v.abs()));
+                for (g, w) in gw.iter().chain(&gb).zip(ww.iter().chain(&wb)) {
+                    assert!((g - w).abs() <= 1e-5 * scale, "gradient {g} vs Burn {w}");
+                }
+                all.extend(gw);
+                all.extend(gb);
+            }
+            got.push(all);
+        }
+        assert_eq!(got[0], got[1], "one thread and two give the same numbers");
+
+        let want_mu = to_vec(nets.target_actor().forward(s));
+        let mu = nets.target_actions(&obs, rows);
+        for (a, b) in mu.iter().zip(&want_mu) {
+            assert!((a - b).abs() <= 1e-6, "target action {a} vs Burn {b}");
+        }
     }
 
     /// Without a target actor (SAC) the critic heads are blended side by side: the numbers of

@@ -2,10 +2,15 @@
 //! with its own Adam optimizer so that the heads can be trained at the same time on two cores.
 
 use burn::module::Module;
-use burn::optim::{GradientsParams, ModuleOptimizer};
+use burn::optim::ModuleOptimizer;
 use burn::tensor::{Device, Tensor, TensorData};
 
 use crate::error::Result;
+use crate::kernels::backward::{backward, Wanted};
+use crate::kernels::forward::{forward, sized};
+use crate::kernels::grads::{sum_terms, MlpGrads};
+use crate::kernels::scratch::with_scratch;
+use crate::kernels::view::MlpView;
 use crate::nets::adam::step_in_place;
 use crate::nets::mlp::{Mlp, NetArch};
 use crate::parallel::halves;
@@ -62,25 +67,39 @@ impl Critic {
     }
 
     /// `min_i Q_i(s, a)` (`B × 1`): the clipped double-Q estimate, for inputs without gradients
-    /// (the targets; see [`Critic::min_q_in_turn`] for the others). The heads are evaluated in
-    /// parallel on rayon's pool ([`crate::parallel::warm_pool::for_each_mut`]; in turn when it has one
-    /// thread), each on a thread that flushes subnormals to zero ([`crate::parallel::denormals`]); the result does not depend on the thread count.
-    /// A single head is evaluated on the batch's two halves side by side
-    /// ([`crate::parallel::halves::map_rows`]), with the numbers of one call.
+    /// (the targets; see [`Critic::min_q_in_turn`] for the others): [`Critic::min_q_rows`] on
+    /// the host values of `[s, a]`.
     pub fn min_q(&self, obs: Tensor<2>, actions: Tensor<2>) -> Tensor<2> {
-        let input = Tensor::cat(vec![obs, actions], 1);
+        let device = obs.device();
+        let input = Tensor::cat(vec![obs, actions], 1).inner();
+        let rows = input.dims()[0];
+        let data = input.into_data();
+        let values = data.as_slice::<f32>().expect("f32 network inputs");
+        let q = self.min_q_rows(values, rows);
+        Tensor::from_data(TensorData::new(q, [rows, 1]), &device)
+    }
+
+    /// `min_i Q_i(s, a)` for the `rows` rows of `input` = `[s, a]` (row-major), by the fused
+    /// forward pass ([`crate::kernels`]; the values of Burn's `forward`, bit for bit). Two or
+    /// more heads are evaluated side by side on rayon's pool ([`for_each_mut`]; in turn when it
+    /// has one thread), a single head (DDPG) on the batch's two halves side by side
+    /// ([`halves::split_at`]); each on a thread that flushes subnormals to zero
+    /// ([`crate::parallel::denormals`]). The result does not depend on the thread count.
+    pub fn min_q_rows(&self, input: &[f32], rows: usize) -> Vec<f32> {
         if let [q] = self.q_nets.as_slice() {
-            // One head (DDPG): the batch's two halves side by side instead (rows are
-            // independent, so the numbers are those of one call).
-            return crate::parallel::halves::map_rows(input, |x| q.forward(x));
+            let view = MlpView::of(q);
+            return halves::map_row_slices(input, rows, |x, n| {
+                with_scratch(|s| forward(&view, x, n, &mut s.critic).to_vec())
+            });
         }
         let mut heads: Vec<&Mlp> = self.q_nets.iter().collect();
         for_each_mut(&mut heads, &|q: &mut &Mlp| {
             crate::parallel::denormals::flush_denormals();
-            q.forward(input.clone())
+            let view = MlpView::of(q);
+            with_scratch(|s| forward(&view, input, rows, &mut s.critic).to_vec())
         })
         .into_iter()
-        .reduce(|a, b| a.min_pair(b))
+        .reduce(|a, b| a.iter().zip(&b).map(|(x, y)| x.min(*y)).collect())
         .expect("at least one critic")
     }
 
@@ -95,35 +114,39 @@ impl Critic {
     }
 
     /// Fits every head to the target `y` with one step of its own optimizer on the loss
-    /// `scale · mean((Q_i(s, a) − y)²)`, and returns the sum of the heads' losses; `(obs, actions)` is the batch's `(s, a)`.
+    /// `scale · mean((Q_i(s, a) − y)²)`, and returns the sum of the heads' losses; `input` is
+    /// the batch's `[s, a]`, `rows × (obs + act)` row-major, and `y` its `rows` targets.
     ///
     /// This is the step on `Σ_i scale · mean((Q_i − y)²)` that SB3 takes with one optimizer:
     /// head `i`'s parameters enter only its own term, so their gradient is that term's, and Adam
-    /// works per parameter. The heads build separate autodiff graphs and run in parallel on
+    /// works per parameter. Each head's forward and backward pass are the fused ones
+    /// ([`crate::kernels`]: Burn's gradients to f32 rounding); the heads run in parallel on
     /// rayon's pool (in turn when it has one thread), each on a thread that flushes subnormals
     /// to zero ([`crate::parallel::denormals`]), with the same numbers either way. A critic of
     /// one head (DDPG) steps on the batch's two halves side by side instead ([`fit_one_head`]).
     ///
-    /// `check` reads each head's loss before its step and refuses a non-finite one (its error
-    /// is returned and that head is left as it was). `y` must carry no gradient.
+    /// `check` sees each head's loss before its step and refuses a non-finite one (its error
+    /// is returned and that head is left as it was).
     ///
     /// # Panics
-    /// If `optimizers` does not hold one optimizer per head.
+    /// If `optimizers` does not hold one optimizer per head, or `input` and `y` do not hold
+    /// `rows` rows.
+    #[allow(clippy::too_many_arguments)]
     pub fn fit(
         &mut self,
         optimizers: &mut [ModuleOptimizer],
-        (obs, actions): (Tensor<2>, Tensor<2>),
-        y: Tensor<2>,
+        input: &[f32],
+        y: &[f32],
         scale: f64,
         learning_rate: f64,
-        check: impl Fn(&Tensor<1>) -> Result<f32> + Sync,
+        check: impl Fn(f32) -> Result<f32> + Sync,
     ) -> Result<f32> {
         assert_eq!(
             optimizers.len(),
             self.q_nets.len(),
             "one optimizer per critic"
         );
-        let input = Tensor::cat(vec![obs, actions], 1);
+        let rows = y.len();
         if let ([q], [optimizer]) = (self.q_nets.as_mut_slice(), &mut *optimizers) {
             return fit_one_head(q, optimizer, input, y, scale, learning_rate, check);
         }
@@ -137,12 +160,11 @@ impl Critic {
             // Whichever thread runs a head treats subnormals as training does (denormals.rs),
             // so the numbers do not depend on where rayon puts it.
             crate::parallel::denormals::flush_denormals();
-            let loss = (q.forward(input.clone()) - y.clone())
-                .square()
-                .mean()
-                .mul_scalar(scale);
-            let value = check(&loss)?;
-            let grads = GradientsParams::from_grads(loss.backward(), &**q);
+            let view = MlpView::of(q);
+            let (value, grads) = squared_error_term(&view, input, y, rows, scale);
+            drop(view);
+            let value = check(value)?;
+            let grads = grads.into_params(q);
             step_in_place(optimizer, learning_rate, *q, grads);
             Ok(value)
         });
@@ -150,46 +172,77 @@ impl Critic {
     }
 }
 
+/// The term `scale · Σ_rows (Q(x) − y)² / batch` of the loss `scale · mean((Q − y)²)` for the
+/// rows of `x` (`y` their targets; `batch` the whole batch's size), and its gradient with
+/// respect to `q`'s parameters, by the fused passes on this thread's buffers.
+fn squared_error_term(
+    q: &MlpView,
+    x: &[f32],
+    y: &[f32],
+    batch: usize,
+    scale: f64,
+) -> (f32, MlpGrads) {
+    let rows = y.len();
+    with_scratch(|s| {
+        forward(q, x, rows, &mut s.critic);
+        let tape = &mut s.critic;
+        let (n, scale) = (batch as f32, scale as f32);
+        // ∂/∂Q of scale · Σ (Q − y)² / n.
+        let slope = 2.0 * scale / n;
+        let mut sum = 0.0f32;
+        let out = tape.outputs.last().expect("a critic has layers");
+        let d = sized(&mut tape.deltas[0], rows);
+        for ((d, &q), &y) in d.iter_mut().zip(out).zip(y) {
+            let diff = q - y;
+            sum += diff * diff;
+            *d = diff * slope;
+        }
+        let grads = backward(
+            q,
+            x,
+            tape,
+            Wanted {
+                params: true,
+                input: false,
+            },
+            &mut s.input_grad,
+        )
+        .expect("parameter gradients were asked for");
+        (sum / n * scale, grads)
+    })
+}
+
 /// [`Critic::fit`] for a critic of one head (DDPG), which has no second head to run beside it:
 /// its loss `scale · mean((Q(s, a) − y)²)` as two half-batch terms side by side
-/// ([`halves::loss_gradient`]: each a sum over its rows divided by the whole batch size, the
+/// ([`halves::split_at`]: each a sum over its rows divided by the whole batch size, the
 /// gradients summed first half + second half, so the numbers do not depend on the thread count;
 /// they differ from one whole-batch graph in the order of the batch sums, a few ulps). `input`
 /// is `[s, a]`; `check` sees the loss's value before the step.
 fn fit_one_head(
     q: &mut Mlp,
     optimizer: &mut ModuleOptimizer,
-    input: Tensor<2>,
-    y: Tensor<2>,
+    input: &[f32],
+    y: &[f32],
     scale: f64,
     learning_rate: f64,
-    check: impl Fn(&Tensor<1>) -> Result<f32>,
+    check: impl Fn(f32) -> Result<f32>,
 ) -> Result<f32> {
-    let device = input.device();
-    let width = input.dims()[1];
-    let (value, grads) = halves::loss_gradient(
-        &*q,
-        Tensor::cat(vec![input, y], 1),
-        &device,
-        |q, rows, batch| {
-            let [n, cols] = rows.dims();
-            let (x, y) = (
-                rows.clone().slice([0..n, 0..width]),
-                rows.slice([0..n, width..cols]),
-            );
-            (q.forward(x) - y)
-                .square()
-                .sum()
-                .div_scalar(batch)
-                .mul_scalar(scale)
-        },
-    );
-    let loss = Tensor::<1>::from_data(
-        TensorData::new(vec![value], [1]),
-        &device.without_autodiff(),
-    );
-    let value = check(&loss)?;
-    step_in_place(optimizer, learning_rate, q, grads);
+    let rows = y.len();
+    let width = input.len() / rows.max(1);
+    let view = MlpView::of(q);
+    let terms = halves::map_halves(rows, |range| {
+        squared_error_term(
+            &view,
+            &input[range.start * width..range.end * width],
+            &y[range],
+            rows,
+            scale,
+        )
+    });
+    drop(view);
+    let (value, grads) = sum_terms(terms);
+    let value = check(value)?;
+    step_in_place(optimizer, learning_rate, q, grads.into_params(q));
     Ok(value)
 }
 
@@ -200,7 +253,9 @@ mod tests {
     use super::*;
     use crate::error::RlError;
     use crate::nets::actor_critic::adam;
+    use crate::nets::tensors::to_vec;
     use crate::rng::rng_from_seed;
+    use burn::optim::GradientsParams;
 
     fn weights(critic: &Critic) -> Vec<f32> {
         let mut all = Vec::new();
@@ -270,18 +325,13 @@ mod tests {
             .unwrap();
         let mut split = critic;
         let mut optimizers: Vec<_> = (0..heads).map(|_| adam(1e-8)).collect();
+        let input = to_vec(Tensor::cat(vec![obs.clone(), actions.clone()], 1));
+        let targets = to_vec(y.clone());
         let split_losses: Vec<f32> = pool.install(|| {
             (0..3)
                 .map(|_| {
                     split
-                        .fit(
-                            &mut optimizers,
-                            (obs.clone().autodiff(), actions.clone().autodiff()),
-                            y.clone().autodiff(),
-                            scale,
-                            1e-2,
-                            |loss| Ok(loss.clone().into_scalar::<f32>()),
-                        )
+                        .fit(&mut optimizers, &input, &targets, scale, 1e-2, Ok)
                         .unwrap()
                 })
                 .collect()
@@ -361,7 +411,6 @@ mod tests {
     #[test]
     fn fit_returns_the_check_error_and_leaves_a_refused_head_unchanged() {
         let device = Device::flex().autodiff();
-        let inner = device.clone().without_autodiff();
         let mut critic = Critic::new(
             2,
             1,
@@ -371,13 +420,11 @@ mod tests {
             &mut rng_from_seed(1),
         );
         let before = weights(&critic);
-        let obs = Tensor::<2>::zeros([4, 2], &inner).autodiff();
-        let actions = Tensor::<2>::zeros([4, 1], &inner).autodiff();
-        let y = Tensor::<2>::full([4, 1], f32::NAN, &inner).autodiff();
+        let input = [0.0f32; 12];
+        let y = [f32::NAN; 4];
         let err = critic
-            .fit(&mut [adam(1e-8)], (obs, actions), y, 1.0, 1e-2, |loss| {
-                // The algorithms' check (`finite_loss`), written out: nets know no algorithm.
-                let value = loss.clone().into_scalar::<f32>();
+            .fit(&mut [adam(1e-8)], &input, &y, 1.0, 1e-2, |value| {
+                // The algorithms' check (`finite_value`), written out: nets know no algorithm.
                 if value.is_finite() {
                     Ok(value)
                 } else {

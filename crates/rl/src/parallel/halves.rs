@@ -49,34 +49,55 @@ where
     Tensor::cat(vec![a, b], 0)
 }
 
+/// `f` on the row ranges `[0, ⌈B/2⌉)` and `[⌈B/2⌉, B)` of a batch of `rows` rows side by side
+/// (one range, the whole batch, when `rows < 2`), results in row order; each call on a thread
+/// that flushes subnormals ([`crate::parallel::denormals`]). The halves are those of
+/// [`split_rows`], fixed, so the numbers never depend on the thread count.
+pub(crate) fn map_halves<T, F>(rows: usize, f: F) -> Vec<T>
+where
+    T: Send,
+    F: Fn(std::ops::Range<usize>) -> T + Sync,
+{
+    if rows < 2 {
+        return vec![f(0..rows)];
+    }
+    let half = rows.div_ceil(2);
+    let (a, b) = crate::parallel::warm_pool::join(
+        || {
+            crate::parallel::denormals::flush_denormals();
+            f(0..half)
+        },
+        || {
+            crate::parallel::denormals::flush_denormals();
+            f(half..rows)
+        },
+    );
+    vec![a, b]
+}
+
+/// [`map_halves`] for a function of rows (`f(x, n)` on `n` rows of `x`, row-major, `rows ×
+/// width`) that treats rows independently: `f(input, rows)`, computed on the two halves side by
+/// side and stacked back.
+pub(crate) fn map_row_slices<F>(input: &[f32], rows: usize, f: F) -> Vec<f32>
+where
+    F: Fn(&[f32], usize) -> Vec<f32> + Sync,
+{
+    let width = input.len() / rows.max(1);
+    let parts = map_halves(rows, |r| f(&input[r.start * width..r.end * width], r.len()));
+    parts.concat()
+}
+
 /// The value and the gradient (with respect to `module`'s parameters) of a loss that is a sum
-/// over a batch's rows, computed as two half-batch terms side by side.
+/// over a batch's rows, computed as two half-batch terms side by side, and what each term
+/// computed on its way to the loss (SAC's `log π(a|s)` for the temperature's step, detached),
+/// in row order (one when the batch has fewer than two rows).
 ///
 /// `term(module, rows, batch)` must return the loss's part for `rows` (a half of `x`'s rows,
 /// already on `module`'s autodiff device) with every batch mean written as a sum over `rows`
-/// divided by `batch`, the whole batch's size — so that the two terms add up to the loss. The
-/// returned value is the sum of the two terms' values; the gradient is the sum of theirs. A
-/// batch of fewer than two rows is one term. `term` runs on rayon's pool, on threads that flush
-/// subnormals ([`crate::parallel::denormals`]).
-pub(crate) fn loss_gradient<M, F>(
-    module: &M,
-    x: Tensor<2>,
-    device: &Device,
-    term: F,
-) -> (f32, GradientsParams)
-where
-    M: Module + Sync,
-    F: Fn(&M, Tensor<2>, f32) -> Tensor<1> + Sync,
-{
-    let (value, grads, _) = loss_gradient_with(module, x, device, |m, rows, batch| {
-        (term(m, rows, batch), ())
-    });
-    (value, grads)
-}
-
-/// [`loss_gradient`] for a `term` that also returns something computed on its way to the loss
-/// (SAC's `log π(a|s)` for the temperature's step, detached): the value, the gradient, and
-/// each term's by-product in row order (one when the batch has fewer than two rows).
+/// divided by `batch`, the whole batch's size — so that the two terms add up to the loss — and
+/// its by-product. The returned value is the sum of the two terms' values; the gradient is the
+/// sum of theirs. `term` runs on rayon's pool, on threads that flush subnormals
+/// ([`crate::parallel::denormals`]).
 pub(crate) fn loss_gradient_with<M, F, A>(
     module: &M,
     x: Tensor<2>,
@@ -172,9 +193,11 @@ mod tests {
                 .build()
                 .unwrap();
             pool.install(|| {
-                loss_gradient(&net, x.clone().autodiff(), &device, |net, rows, batch| {
-                    net.forward(rows).square().sum().div_scalar(batch * 2.0)
-                })
+                let (value, grads, _) =
+                    loss_gradient_with(&net, x.clone().autodiff(), &device, |net, rows, batch| {
+                        (net.forward(rows).square().sum().div_scalar(batch * 2.0), ())
+                    });
+                (value, grads)
             })
         };
         let (one_value, one_grads) = halves(1);
