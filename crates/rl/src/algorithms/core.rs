@@ -15,7 +15,7 @@ use crate::algorithms::{Schedule, UpdateTimes};
 use crate::buffers::replay::Batch;
 use crate::error::{Result, RlError};
 use crate::kernels::scratch::concat_columns;
-use crate::nets::tensors::{column, matrix};
+use crate::nets::tensors::matrix;
 use crate::record::write_atomic;
 use crate::rng::{rng_from_seed, AgentRng, RngState};
 
@@ -255,36 +255,8 @@ impl AgentState {
     }
 }
 
-/// A batch as tensors on one device: `s`, `a`, `r` (`B × 1`), `s'`, `1 − terminated`
-/// (`B × 1`).
-pub(crate) struct BatchTensors {
-    pub obs: Tensor<2>,
-    pub rewards: Tensor<2>,
-    pub next_obs: Tensor<2>,
-    pub not_terminated: Tensor<2>,
-}
-
-impl BatchTensors {
-    /// Copies `batch` to `device`, clipping observations to `±obs_clip` when set.
-    pub fn new(batch: &Batch, obs_clip: Option<f64>, device: &Device) -> Self {
-        let (b, o) = (batch.len, batch.obs_dim);
-        let clip = |t: Tensor<2>| match obs_clip {
-            Some(c) => t.clamp(-c as f32, c as f32),
-            None => t,
-        };
-        let not_terminated: Vec<f32> = batch.terminated.iter().map(|d| 1.0 - d).collect();
-        Self {
-            obs: clip(matrix(&batch.obs, b, o, device)),
-            rewards: column(&batch.rewards, device),
-            next_obs: clip(matrix(&batch.next_obs, b, o, device)),
-            not_terminated: column(&not_terminated, device),
-        }
-    }
-}
-
 /// A minibatch's network inputs on the host, for the fused passes ([`crate::kernels`]):
-/// observations clipped as [`BatchTensors`] clips them (the same values), and the critics'
-/// input `[s, a]`.
+/// observations clipped to `±obs_clip` when it is set, and the critics' input `[s, a]`.
 pub(crate) struct BatchRows {
     /// `s`, `B × obs_dim`.
     pub obs: Vec<f32>,

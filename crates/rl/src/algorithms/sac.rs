@@ -6,25 +6,25 @@ use std::path::Path;
 
 use burn::module::Module;
 use burn::optim::{GradientsParams, ModuleOptimizer};
-use burn::tensor::{Device, Tensor};
+use burn::tensor::Device;
 use serde::{Deserialize, Serialize};
 
 use crate::algorithms::config::{common_settings, require, AgentConfig, CommonSettings};
 use crate::algorithms::core::{
     agent_from_core, algorithm_from_core, check_batch, finite_loss, finite_value, normal_matrix,
-    AgentCore, BatchRows, BatchTensors, Lap,
+    normal_values, AgentCore, BatchRows, Lap,
 };
 use crate::algorithms::lr_schedule::LrSchedule;
 use crate::algorithms::{ActorWeights, Agent, Losses, OffPolicyAlgorithm, TrainFreq};
 use crate::buffers::replay::Batch;
 use crate::error::Result;
+use crate::kernels::scratch::concat_columns;
 use crate::nets::actor_critic::{adam, ActorCriticNets};
-use crate::nets::critic::Critic;
 use crate::nets::gaussian::GaussianActor;
+use crate::nets::gaussian_step;
 use crate::nets::mlp::NetArch;
 use crate::nets::temperature::{auto_target_entropy, EntCoef, Temperature};
-use crate::nets::tensors::{matrix, write_into};
-use crate::parallel::halves;
+use crate::nets::tensors::{column, matrix, write_into};
 use crate::record::{load_module, load_optimizer, save_module, save_optimizer};
 
 /// SAC hyperparameters. [`Default`] gives SB3 2.2.1's defaults; [`SacConfig::thesis`] the
@@ -232,48 +232,6 @@ impl Sac {
     }
 }
 
-/// SAC's actor loss `J_π = mean(α log π(a|s) − min_i Q_i(s, a))` (SPEC Eq. 4.30) with
-/// `a = tanh(μ(s) + σ(s) ⊙ ξ)` for the batch's observations `obs` and noise `xi` (both without
-/// autodiff): its value, its gradient with respect to the actor (the critics held constant),
-/// and `log π(a|s)` (`B × 1`, detached, for the temperature's step). Computed as two
-/// half-batch terms side by side, each a sum over its rows divided by the whole batch size
-/// ([`halves::loss_gradient_with`]); `log π` is that of one whole-batch call, bit for bit.
-fn actor_loss_gradient(
-    actor: &GaussianActor,
-    critic: &Critic,
-    obs: Tensor<2>,
-    xi: Tensor<2>,
-    alpha: f32,
-    device: &Device,
-) -> (f32, GradientsParams, Tensor<2>) {
-    let critic = critic.clone().no_grad();
-    let obs_dim = obs.dims()[1];
-    let (value, grads, log_probs) = halves::loss_gradient_with(
-        actor,
-        Tensor::cat(vec![obs, xi], 1).autodiff(),
-        device,
-        |actor, x, batch| {
-            let (s, noise) = split_columns(x, obs_dim);
-            let (a, log_prob) = actor.sample(s.clone(), noise);
-            let loss = (log_prob.clone().mul_scalar(alpha) - critic.min_q_in_turn(s, a))
-                .sum()
-                .div_scalar(batch);
-            (loss, log_prob.detach().inner())
-        },
-    );
-    (value, grads, Tensor::cat(log_probs, 0))
-}
-
-/// Columns `[0, at)` and `[at, n)` of a `B × n` matrix: the two inputs (or outputs) of the
-/// sampling step stacked side by side so that one row split serves both.
-fn split_columns(x: Tensor<2>, at: usize) -> (Tensor<2>, Tensor<2>) {
-    let [rows, cols] = x.dims();
-    (
-        x.clone().slice([0..rows, 0..at]),
-        x.slice([0..rows, at..cols]),
-    )
-}
-
 impl Agent for Sac {
     agent_from_core!();
 
@@ -299,39 +257,37 @@ impl OffPolicyAlgorithm for Sac {
         let (c, core, nets) = (&self.config, &mut self.core, &mut self.nets);
         let (step, lr) = (core.next_step(), core.lr.rate());
         let (rows, m) = (batch.len, core.act_dim);
-        let b = BatchTensors::new(batch, c.obs_clip, &nets.inner);
+        let b = BatchRows::new(batch, c.obs_clip);
         let mut clock = Lap::start();
 
         // Eq. 4.29, reparameterised action a = tanh(μ(s) + σ(s) ⊙ ξ), ξ ~ N(0, I), and log π(a|s):
         // ξ drawn here, the action computed in the actor's step below (its parameters do not
-        // change before it).
-        let xi = normal_matrix(&mut core.rng, rows, m, 1.0, &nets.inner);
-        let obs_dim = core.obs_dim;
+        // change before it). Every pass here is the fused one (kernels/, gaussian_step.rs).
+        let xi = normal_values(&mut core.rng, rows * m, 1.0);
 
         // Eq. 4.28, soft target: y = r + γ (1 − d) (min_i Q'_i(s', a') − α log π(a'|s')), a' ~ π(·|s').
-        // (a' and log π(a'|s') on the batch's two halves side by side, as one `[s', ξ']` matrix:
-        // rows are independent, so the numbers are those of one call.)
-        let xi_next = normal_matrix(&mut core.rng, rows, m, 1.0, &nets.inner);
-        let actor = nets.actor.valid();
-        let next = halves::map_rows(Tensor::cat(vec![b.next_obs.clone(), xi_next], 1), |x| {
-            let (s, noise) = split_columns(x, obs_dim);
-            let (a, log_prob) = actor.sample(s, noise);
-            Tensor::cat(vec![a, log_prob], 1)
-        });
-        let (next_actions, next_log_prob) = split_columns(next, m);
-        let next_q =
-            nets.critic_target.min_q(b.next_obs, next_actions) - next_log_prob.mul_scalar(alpha);
-        let y = b.rewards + b.not_terminated * next_q.mul_scalar(c.gamma);
+        // (a' and log π(a'|s') on the batch's two halves side by side: rows are independent.)
+        let xi_next = normal_values(&mut core.rng, rows * m, 1.0);
+        let (next_actions, next_log_prob) =
+            gaussian_step::sample_rows(&nets.actor, &b.next_obs, &xi_next, rows);
+        let mut next_input = Vec::new();
+        concat_columns(&mut next_input, &b.next_obs, core.obs_dim, &next_actions, m);
+        let next_q = nets.critic_target.min_q_rows(&next_input, rows);
+        let gamma = c.gamma as f32;
+        let y: Vec<f32> = (0..rows)
+            .map(|i| {
+                let soft = next_q[i] - next_log_prob[i] * alpha;
+                batch.rewards[i] + (1.0 - batch.terminated[i]) * (soft * gamma)
+            })
+            .collect();
         core.times.targets_s += clock.lap();
 
         // Eq. 4.27, critic loss J_Q = ½ Σ_i mean (Q_i(s, a) − y)².
         // (The heads step in parallel, each on its own term: Critic::fit.)
-        let mut y_values = vec![0.0f32; rows];
-        write_into(y, &mut y_values);
         let critic_value = nets.critic.fit(
             &mut nets.critic_optims,
-            &BatchRows::new(batch, c.obs_clip).critic_input,
-            &y_values,
+            &b.critic_input,
+            &y,
             0.5,
             lr,
             |loss| finite_value(loss, "SAC", "critic", step),
@@ -339,12 +295,13 @@ impl OffPolicyAlgorithm for Sac {
         core.times.critic_s += clock.lap();
 
         // Eq. 4.30, actor loss J_π = mean(α log π(a|s) − min_i Q_i(s, a)) with the updated critics,
-        // as two half-batch terms side by side (halves.rs), each a sum over its rows divided by
-        // the whole batch size; each half returns its log π(a|s), detached, for the temperature.
+        // as two half-batch terms side by side, each a sum over its rows divided by the whole
+        // batch size; log π(a|s) comes back, detached, for the temperature.
         let (value, grads, log_prob) =
-            actor_loss_gradient(&nets.actor, &nets.critic, b.obs, xi, alpha, &nets.device);
+            gaussian_step::actor_loss_gradient(&nets.actor, &nets.critic, &b.obs, &xi, rows, alpha);
         let actor_value = finite_value(value, "SAC", "actor", step)?;
         nets.actor = nets.actor_optim.step(lr, nets.actor.clone(), grads);
+        let log_prob = column(&log_prob, &nets.inner);
 
         // Eq. 4.31, temperature: J(α) = −mean(log α · (log π(a|s) + H̄)); α was read before the
         // update, and nothing else depends on this step, so it may come last.
@@ -447,83 +404,6 @@ mod tests {
         fill_uniform(&mut rng, &mut b.actions);
         fill_uniform(&mut rng, &mut b.rewards);
         b
-    }
-
-    /// The actor's step on two half-batch terms (on a one- and a two-thread pool) gives the
-    /// loss, the gradient and `log π` of the plain whole-batch Burn graph: the gradient to f32
-    /// rounding (the batch sums are added in another order), `log π` bit for bit. Odd batch.
-    #[test]
-    fn actor_halves_equal_the_whole_batch_graph() {
-        use crate::nets::tensors::to_vec;
-        use burn::tensor::Distribution;
-        let agent = small(EntCoef::default(), None);
-        let nets = &agent.nets;
-        let obs = Tensor::<2>::random([33, 3], Distribution::Uniform(-1.0, 1.0), &nets.inner);
-        let xi = Tensor::<2>::random([33, 2], Distribution::Normal(0.0, 1.0), &nets.inner);
-        let alpha = 0.3;
-
-        let (a, log_prob) = nets
-            .actor
-            .sample(obs.clone().autodiff(), xi.clone().autodiff());
-        let critic = nets.critic.clone().no_grad();
-        let whole = (log_prob.clone().mul_scalar(alpha)
-            - critic.min_q_in_turn(obs.clone().autodiff(), a))
-        .mean();
-        let whole_value = whole.clone().into_scalar::<f32>();
-        let whole_grads = GradientsParams::from_grads(whole.backward(), &nets.actor);
-        let whole_log_prob = to_vec(log_prob.inner());
-
-        for threads in [1, 2] {
-            let pool = armgym_env::rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
-            let (value, grads, log_prob) = pool.install(|| {
-                actor_loss_gradient(
-                    &nets.actor,
-                    &nets.critic,
-                    obs.clone(),
-                    xi.clone(),
-                    alpha,
-                    &nets.device,
-                )
-            });
-            assert!((value - whole_value).abs() <= 1e-6 * whole_value.abs().max(1.0));
-            assert_eq!(to_vec(log_prob), whole_log_prob);
-            let mut compared = 0;
-            let layers = nets
-                .actor
-                .latent
-                .layers
-                .iter()
-                .chain([&nets.actor.mu, &nets.actor.log_std]);
-            for layer in layers {
-                let w = layer.weight.id;
-                let b = layer.bias.as_ref().unwrap().id;
-                let pairs = [
-                    (
-                        to_vec(grads.get::<2>(w).unwrap()),
-                        to_vec(whole_grads.get::<2>(w).unwrap()),
-                    ),
-                    (
-                        to_vec(grads.get::<1>(b).unwrap()),
-                        to_vec(whole_grads.get::<1>(b).unwrap()),
-                    ),
-                ];
-                for (got, want) in pairs {
-                    assert_eq!(got.len(), want.len());
-                    assert!(
-                        want.iter().any(|g| *g != 0.0),
-                        "a zero gradient proves nothing"
-                    );
-                    for (g, w) in got.iter().zip(&want) {
-                        assert!((g - w).abs() <= 1e-6 * (1.0 + w.abs()), "{g} vs {w}");
-                    }
-                    compared += 1;
-                }
-            }
-            assert_eq!(compared, 8);
-        }
     }
 
     #[test]

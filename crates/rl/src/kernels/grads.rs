@@ -1,6 +1,7 @@
 //! The gradients of an [`Mlp`]'s parameters as a backward pass computes them, and their hand-over
 //! to Burn's optimizers.
 
+use burn::nn::Linear;
 use burn::optim::GradientsParams;
 use burn::tensor::{Tensor, TensorData};
 
@@ -44,21 +45,31 @@ impl MlpGrads {
     /// `mlp`'s parameters without autodiff (where Burn's backward pass leaves gradients).
     pub fn register(self, mlp: &Mlp, params: &mut GradientsParams) {
         for ((w, b), layer) in self.layers.into_iter().zip(&mlp.layers) {
-            let weight = layer.weight.val();
-            let (shape, device) = (weight.dims(), weight.device().without_autodiff());
-            let device = &device;
-            params.register(
-                layer.weight.id,
-                Tensor::<2>::from_data(TensorData::new(w, shape), device),
-            );
-            if let (Some(b), Some(bias)) = (b, &layer.bias) {
-                let n = b.len();
-                params.register(
-                    bias.id,
-                    Tensor::<1>::from_data(TensorData::new(b, [n]), device),
-                );
-            }
+            register_dense(w, b, layer, params);
         }
+    }
+}
+
+/// Adds one affine layer's gradients `∂L/∂W` (`d_in × d_out` row-major) and `∂L/∂b`, keyed by
+/// `layer`'s parameter ids, to `params` (see [`MlpGrads::register`]).
+pub(crate) fn register_dense(
+    w: Vec<f32>,
+    b: Option<Vec<f32>>,
+    layer: &Linear,
+    params: &mut GradientsParams,
+) {
+    let weight = layer.weight.val();
+    let (shape, device) = (weight.dims(), weight.device().without_autodiff());
+    params.register(
+        layer.weight.id,
+        Tensor::<2>::from_data(TensorData::new(w, shape), &device),
+    );
+    if let (Some(b), Some(bias)) = (b, &layer.bias) {
+        let n = b.len();
+        params.register(
+            bias.id,
+            Tensor::<1>::from_data(TensorData::new(b, [n]), &device),
+        );
     }
 }
 

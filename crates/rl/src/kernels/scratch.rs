@@ -13,6 +13,8 @@ pub(crate) struct Scratch {
     pub actor: Tape,
     /// The critic's forward record.
     pub critic: Tape,
+    /// One forward record per critic head, when all heads are needed at once (SAC's actor).
+    pub heads: Vec<Tape>,
     /// A network input assembled from columns (`[s, a]`).
     pub input: Vec<f32>,
     /// A gradient with respect to a network's input.

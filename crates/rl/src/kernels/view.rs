@@ -32,7 +32,8 @@ pub(crate) struct DenseView {
 }
 
 impl DenseView {
-    fn of(layer: &Linear) -> Self {
+    /// A view of `layer`'s current parameters.
+    pub fn of(layer: &Linear) -> Self {
         let weight = flex(layer.weight.val());
         let [d_in, d_out] = layer.weight.val().dims();
         Self {

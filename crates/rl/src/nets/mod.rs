@@ -1,5 +1,5 @@
 //! The networks, one per file: the [`mlp`] they are built of, DDPG's and TD3's deterministic
-//! [`actor`], SAC's squashed-[`gaussian`] actor, the `n` Q-networks of a [`critic`] and SAC's
+//! [`actor`], SAC's squashed-[`gaussian`] actor and its fused [`gaussian_step`], the `n` Q-networks of a [`critic`] and SAC's
 //! [`temperature`] α; the [`actor_critic`] set every agent keeps (online and target networks
 //! with their optimizers), the [`polyak`] target update, the fused [`adam`] step and the
 //! [`tensors`] helpers that move rows in and out of Burn.
@@ -9,6 +9,7 @@ pub(crate) mod actor_critic;
 pub(crate) mod adam;
 pub(crate) mod critic;
 pub(crate) mod gaussian;
+pub(crate) mod gaussian_step;
 pub(crate) mod mlp;
 pub(crate) mod polyak;
 pub(crate) mod temperature;
