@@ -20,6 +20,7 @@ use crate::buffers::replay::Batch;
 use crate::error::Result;
 use crate::kernels::scratch::concat_columns;
 use crate::nets::actor_critic::{adam, ActorCriticNets};
+use crate::nets::adam::step_in_place;
 use crate::nets::gaussian::GaussianActor;
 use crate::nets::gaussian_step;
 use crate::nets::mlp::NetArch;
@@ -300,7 +301,7 @@ impl OffPolicyAlgorithm for Sac {
         let (value, grads, log_prob) =
             gaussian_step::actor_loss_gradient(&nets.actor, &nets.critic, &b.obs, &xi, rows, alpha);
         let actor_value = finite_value(value, "SAC", "actor", step)?;
-        nets.actor = nets.actor_optim.step(lr, nets.actor.clone(), grads);
+        step_in_place(&mut nets.actor_optim, lr, &mut nets.actor, grads);
         let log_prob = column(&log_prob, &nets.inner);
 
         // Eq. 4.31, temperature: J(α) = −mean(log α · (log π(a|s) + H̄)); α was read before the

@@ -21,7 +21,6 @@ use crate::error::Result;
 use crate::kernels::scratch::concat_columns;
 use crate::nets::actor::Actor;
 use crate::nets::actor_critic::ActorCriticNets;
-use crate::nets::adam::step_in_place;
 use crate::nets::critic::Critic;
 use crate::nets::mlp::NetArch;
 use crate::nets::tensors::{matrix, write_into};
@@ -294,10 +293,10 @@ impl OffPolicyAlgorithm for Td3 {
             // (As two half-batch terms side by side: ActorCriticNets::actor_loss_gradient.)
             let (value, grads) = nets.actor_loss_gradient(&b.obs, rows, c.action_l2);
             actor_value = Some(finite_value(value, name, "actor", step)?);
-            step_in_place(&mut nets.actor_optim, lr, &mut nets.actor, grads);
             core.times.actor_s += clock.lap();
-            // Soft target updates θ' ← τθ + (1 − τ)θ'.
-            nets.soft_update_targets(c.tau);
+            // The actor's Adam step, then the soft target updates θ' ← τθ + (1 − τ)θ' (the
+            // critics' side by side with the actor's step: ActorCriticNets).
+            nets.step_actor_and_update_targets(lr, grads, c.tau);
             core.times.polyak_s += clock.lap();
         }
 

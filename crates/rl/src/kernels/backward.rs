@@ -3,7 +3,7 @@
 
 use super::forward::{sized, Tape};
 use super::grads::MlpGrads;
-use super::matmul::{matmul, Operand};
+use super::matmul::{matmul, product, Operand};
 use super::view::MlpView;
 use crate::nets::mlp::Activation;
 
@@ -54,12 +54,9 @@ pub(crate) fn backward(
         }
         let input: &[f32] = if i == 0 { x } else { &outputs[i - 1] };
         if let Some(grads) = grads.as_mut() {
-            let mut dw = vec![0.0f32; d_in * d_out];
-            matmul(
-                &mut dw,
+            let dw = product(
                 Operand::transpose_of(input, d_in, rows),
                 Operand::plain(d, rows, d_out),
-                false,
             );
             let db = layer.bias().map(|_| column_sums(d, d_out));
             grads.layers.push((dw, db));

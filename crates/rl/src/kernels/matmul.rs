@@ -62,17 +62,52 @@ pub(crate) fn matmul(dst: &mut [f32], a: Operand<'_>, b: Operand<'_>, accumulate
         }
         return;
     }
-    let (a_rs, a_cs) = a.strides();
-    let (b_rs, b_cs) = b.strides();
     // SAFETY: the asserts above keep every element gemm reads (`a`: m × k, `b`: k × n at the
     // strides of their layouts) and writes (`dst`: m × n, row-major) inside the slices, and
     // `dst` is borrowed mutably, so it overlaps neither operand.
+    unsafe { gemm_into(dst.as_mut_ptr(), a, b, accumulate) }
+}
+
+/// `a·b` as a new `a.rows × b.cols` row-major buffer, which the kernel writes without its being
+/// zeroed first (a parameter's gradient, handed to the optimizer).
+///
+/// # Panics
+/// If the shapes do not chain or an operand is shorter than its shape.
+pub(crate) fn product(a: Operand<'_>, b: Operand<'_>) -> Vec<f32> {
+    let (m, k, n) = (a.rows, a.cols, b.cols);
+    assert_eq!(b.rows, k, "product: inner sizes {k} and {} differ", b.rows);
+    assert!(a.data.len() >= m * k, "product: left operand too short");
+    assert!(b.data.len() >= k * n, "product: right operand too short");
+    if m == 0 || n == 0 || k == 0 {
+        return vec![0.0; m * n];
+    }
+    let mut out = Vec::with_capacity(m * n);
+    // SAFETY: the operands are inside their slices (asserts above); `out` has room for the
+    // m × n values, which gemm writes every one of (m, n, k > 0, the destination not read:
+    // `accumulate` false), so all `m · n` are initialised before `set_len`.
+    unsafe {
+        gemm_into(out.as_mut_ptr(), a, b, false);
+        out.set_len(m * n);
+    }
+    out
+}
+
+/// gemm on row-major `dst` (`a.rows × b.cols`): `dst = a·b`, or `dst += a·b`.
+///
+/// # Safety
+/// `dst` must be valid for writes (and, when `accumulate`, reads) of `a.rows × b.cols` values,
+/// overlap neither operand, and the operands must hold their shapes; `a.rows`, `a.cols` and
+/// `b.cols` must be positive.
+unsafe fn gemm_into(dst: *mut f32, a: Operand<'_>, b: Operand<'_>, accumulate: bool) {
+    let (m, k, n) = (a.rows, a.cols, b.cols);
+    let (a_rs, a_cs) = a.strides();
+    let (b_rs, b_cs) = b.strides();
     unsafe {
         gemm::gemm(
             m,
             n,
             k,
-            dst.as_mut_ptr(),
+            dst,
             1,
             n as isize,
             accumulate,
@@ -148,6 +183,8 @@ mod tests {
             matmul(&mut c, lhs, rhs, false);
             let mut acc = vec![0.5f32; m * n];
             matmul(&mut acc, lhs, rhs, true);
+            let new = product(lhs, rhs);
+            assert_eq!(new, c, "product equals matmul, bit for bit");
             for i in 0..m * n {
                 assert!((f64::from(c[i]) - want[i]).abs() < 1e-5, "{ta} {tb} [{i}]");
                 assert!(

@@ -15,7 +15,7 @@ use crate::kernels::grads::{sum_terms, MlpGrads};
 use crate::kernels::scratch::{concat_columns, with_scratch};
 use crate::kernels::view::MlpView;
 use crate::nets::actor::Actor;
-use crate::nets::adam::FusedAdam;
+use crate::nets::adam::{step_in_place, FusedAdam};
 use crate::nets::critic::Critic;
 use crate::nets::mlp::{Mlp, NetArch};
 use crate::nets::polyak::polyak_update;
@@ -266,6 +266,37 @@ impl ActorCriticNets<Actor> {
         self.actor_target
             .as_ref()
             .expect("DDPG and TD3 are built with a target actor")
+    }
+
+    /// One Adam step of the actor on `grads`, then the soft target updates `θ' ← τθ + (1 − τ)θ'`
+    /// of critics and target actor: the critics' blend side by side with the actor's step and
+    /// blend (it needs neither), each blended where it lies ([`polyak_update`]); the numbers of
+    /// the step followed by [`ActorCriticNets::soft_update_targets`].
+    pub fn step_actor_and_update_targets(
+        &mut self,
+        learning_rate: f64,
+        grads: GradientsParams,
+        tau: f64,
+    ) {
+        let critic_target = std::mem::take(&mut self.critic_target);
+        let actor_target = self
+            .actor_target
+            .take()
+            .expect("DDPG and TD3 are built with a target actor");
+        let (actor, optimizer, critic) = (&mut self.actor, &mut self.actor_optim, &self.critic);
+        let (critic_target, actor_target) = crate::parallel::warm_pool::join(
+            || {
+                crate::parallel::denormals::flush_denormals();
+                polyak_update(critic, critic_target, tau)
+            },
+            || {
+                crate::parallel::denormals::flush_denormals();
+                step_in_place(optimizer, learning_rate, actor, grads);
+                polyak_update(&*actor, actor_target, tau)
+            },
+        );
+        self.critic_target = critic_target;
+        self.actor_target = Some(actor_target);
     }
 
     /// `μ'(s)` of the target actor for the `rows` rows of `obs` (`rows × act_dim`), by the fused

@@ -34,6 +34,25 @@ pub struct GaussianActor {
     pub log_std: Linear,
 }
 
+impl Default for GaussianActor {
+    /// No latent layers and `0 × 0` heads: a placeholder (what [`crate::nets::adam::step_in_place`]
+    /// leaves behind while it steps the actor).
+    fn default() -> Self {
+        let empty = || Linear {
+            weight: burn::module::Param::from_data(
+                burn::tensor::TensorData::new(Vec::<f32>::new(), [0, 0]),
+                &Device::flex(),
+            ),
+            bias: None,
+        };
+        Self {
+            latent: Mlp::default(),
+            mu: empty(),
+            log_std: empty(),
+        }
+    }
+}
+
 impl GaussianActor {
     /// A freshly initialised actor.
     pub fn new(

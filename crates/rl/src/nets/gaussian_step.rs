@@ -8,7 +8,7 @@ use burn::optim::GradientsParams;
 use crate::kernels::backward::{backward, Wanted};
 use crate::kernels::forward::{forward, sized, Tape};
 use crate::kernels::grads::{register_dense, MlpGrads};
-use crate::kernels::matmul::{matmul, Operand};
+use crate::kernels::matmul::{matmul, product, Operand};
 use crate::kernels::scratch::{concat_columns, with_scratch};
 use crate::kernels::view::{DenseView, MlpView};
 use crate::nets::critic::Critic;
@@ -266,12 +266,9 @@ fn actor_term(
         }
         let h = scratch.actor.output();
         let head_grads = |layer: &DenseView, d: &[f32]| {
-            let mut w = vec![0.0f32; layer.d_in * layer.d_out];
-            matmul(
-                &mut w,
+            let w = product(
                 Operand::transpose_of(h, layer.d_in, n),
                 Operand::plain(d, n, layer.d_out),
-                false,
             );
             let mut bias = vec![0.0f32; layer.d_out];
             for row in d.chunks_exact(layer.d_out) {
