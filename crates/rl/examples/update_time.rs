@@ -4,7 +4,7 @@
 //! backend.
 //!
 //! ```sh
-//! cargo run --release -p armgym-rl --example update_time [-- UPDATES [THREADS [inside]]]
+//! cargo run --release -p armgym-rl --example update_time [-- UPDATES [THREADS [inside [ALGO]]]]
 //! ```
 
 use std::time::Instant;
@@ -105,14 +105,23 @@ fn main() {
     // `inside`: the updates run on a pool thread, as `armgym train` runs them; otherwise on
     // the main thread, which hands each parallel section to the pool and waits.
     let inside = std::env::args().nth(3).is_some_and(|s| s == "inside");
+    // ALGO (`td3`, `ddpg` or `sac`): that algorithm alone; otherwise all three.
+    let only = std::env::args().nth(4);
+    let wanted = |name: &str| only.as_deref().is_none_or(|o| o == name);
     let run = || {
         let device = default_device();
-        let mut td3 = Td3::new(Td3Config::thesis(), OBS, ACT, 0, &device).expect("valid");
-        time(&mut td3, updates);
-        let mut ddpg = Ddpg::new(DdpgConfig::thesis(), OBS, ACT, 0, &device).expect("valid");
-        time(&mut ddpg, updates);
-        let mut sac = Sac::new(SacConfig::thesis(), OBS, ACT, 0, &device).expect("valid");
-        time(&mut sac, updates);
+        if wanted("td3") {
+            let mut td3 = Td3::new(Td3Config::thesis(), OBS, ACT, 0, &device).expect("valid");
+            time(&mut td3, updates);
+        }
+        if wanted("ddpg") {
+            let mut ddpg = Ddpg::new(DdpgConfig::thesis(), OBS, ACT, 0, &device).expect("valid");
+            time(&mut ddpg, updates);
+        }
+        if wanted("sac") {
+            let mut sac = Sac::new(SacConfig::thesis(), OBS, ACT, 0, &device).expect("valid");
+            time(&mut sac, updates);
+        }
     };
     if inside {
         armgym_rl::with_warm_workers(run);

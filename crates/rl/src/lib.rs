@@ -18,7 +18,14 @@
 //! - `nets/`: one network per file (`mlp.rs`, `actor.rs`, `critic.rs`, `gaussian.rs`,
 //!   `temperature.rs`), `actor_critic.rs` (the one network set of all three agents: actor,
 //!   critics, their targets — a target actor for DDPG and TD3 — and optimizers; saved, loaded
-//!   and Polyak-averaged there), `polyak.rs`, the fused `adam.rs` step, `tensors.rs`.
+//!   and Polyak-averaged there), `polyak.rs`, the fused `adam.rs` step, `gaussian_step.rs`
+//!   (SAC's sample, `log π` and actor step by the fused passes, the chain rule written out),
+//!   `tensors.rs`.
+//! - `kernels/`: the networks' passes written out — `forward.rs`, `backward.rs` (one `gemm`
+//!   per layer and direction, `matmul.rs`, on the parameters where Burn keeps them, `view.rs`),
+//!   `grads.rs` (the gradients handed to Burn's optimizers), `scratch.rs` (per-thread buffers
+//!   kept from update to update). Every update's network arithmetic runs here; Burn holds the
+//!   parameters, steps Adam and writes the records. Tested against Burn's autodiff graph.
 //! - `buffers/`: `replay.rs` ([`ReplayBuffer`], struct of arrays, N interleaved environments)
 //!   and `her.rs` ([`HerSampler`], goal relabelling at sample time, a sampling plug-in).
 //! - `train/`: `trainer.rs` ([`Trainer`], the loop), `rollout.rs` (the collection step),
@@ -29,7 +36,7 @@
 //! - `logging/`: [`RunLogger`] (`progress.csv`, `eval.csv`, TensorBoard) over `csv.rs` and
 //!   `tensorboard.rs`.
 //! - `parallel/`: performance plumbing, no numbers change with it: `warm_pool.rs`
-//!   ([`with_warm_workers`]), `halves.rs`, `denormals.rs`.
+//!   ([`with_warm_workers`]), `halves.rs` (a batch's two halves side by side), `denormals.rs`.
 //! - [`schema`] (the experiment file's `[agent]`, `[training]`, `[logging]`) and [`run`] (an
 //!   experiment resolved, trained, resumed or loaded): the two public modules, the front door
 //!   the CLI uses.

@@ -103,8 +103,9 @@ impl Critic {
         .expect("at least one critic")
     }
 
-    /// `min_i Q_i(s, a)` evaluated head after head on the calling thread: for inputs that
-    /// carry gradients (SAC's actor loss), so that the order in which the heads enter the
+    /// `min_i Q_i(s, a)` evaluated head after head on the calling thread, in Burn's graph: for
+    /// inputs that carry gradients (Burn's graph of SAC's actor loss, which the fused step of
+    /// `nets/gaussian_step.rs` is tested against), so that the order in which the heads enter the
     /// autodiff graph, and with it the order of the gradients' sums, never depends on threads.
     pub fn min_q_in_turn(&self, obs: Tensor<2>, actions: Tensor<2>) -> Tensor<2> {
         self.forward(obs, actions)
