@@ -16,6 +16,19 @@ pub(crate) struct Wanted {
     pub input: bool,
 }
 
+impl Wanted {
+    /// The parameters' gradients alone (a network being trained).
+    pub const PARAMS: Wanted = Wanted {
+        params: true,
+        input: false,
+    };
+    /// The input's gradient alone (a network held constant that a loss passes through).
+    pub const INPUT: Wanted = Wanted {
+        params: false,
+        input: true,
+    };
+}
+
 impl Tape {
     /// The buffer the caller writes `∂L/∂output` into (`rows × d_out` of the last forward
     /// pass) before [`backward`].
@@ -80,6 +93,16 @@ pub(crate) fn backward(
         grads.layers.reverse();
     }
     grads
+}
+
+/// [`backward`] for the parameters' gradients alone.
+pub(crate) fn param_grads(
+    net: &MlpView,
+    x: &[f32],
+    tape: &mut Tape,
+    scratch: &mut Vec<f32>,
+) -> MlpGrads {
+    backward(net, x, tape, Wanted::PARAMS, scratch).unwrap_or_default()
 }
 
 /// `Σ_r d[r, j]` for every column `j`, rows in order.

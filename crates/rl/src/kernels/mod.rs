@@ -21,27 +21,45 @@ pub(crate) mod matmul;
 pub(crate) mod scratch;
 pub(crate) mod view;
 
+/// Asserts `got` equals `want` to `tol` times the largest `|want|` (at least 1e-3): f32
+/// rounding of sums taken in another order.
+#[cfg(test)]
+pub(crate) fn assert_close(got: &[f32], want: &[f32], tol: f32, what: &str) {
+    assert_eq!(got.len(), want.len(), "{what}: lengths");
+    let scale = want.iter().fold(1e-3f32, |m, v| m.max(v.abs()));
+    for (i, (g, w)) in got.iter().zip(want).enumerate() {
+        assert!(
+            (g - w).abs() <= tol * scale,
+            "{what}[{i}]: fused {g}, Burn {w}"
+        );
+    }
+}
+
+/// `n` values drawn from `seed`: uniform in [−1, 1], or standard normal when `normal`; test
+/// inputs that are the same on every run.
+#[cfg(test)]
+pub(crate) fn seeded_values(n: usize, seed: u64, normal: bool) -> Vec<f32> {
+    let mut rng = crate::rng::rng_from_seed(seed);
+    let mut v = vec![0.0f32; n];
+    if normal {
+        crate::algorithms::noise::fill_normal(&mut rng, 1.0, &mut v);
+    } else {
+        crate::algorithms::noise::fill_uniform(&mut rng, &mut v);
+    }
+    v
+}
+
 #[cfg(test)]
 mod tests {
-    use burn::tensor::{Device, Distribution, Tensor};
+    use burn::tensor::Device;
 
+    use super::assert_close as close;
     use super::backward::{backward, Wanted};
     use super::forward::{forward, Tape};
     use super::view::MlpView;
     use crate::nets::mlp::{Activation, Mlp, NetArch};
     use crate::nets::tensors::{matrix, to_vec};
     use crate::rng::rng_from_seed;
-
-    fn close(a: &[f32], b: &[f32], tol: f32, what: &str) {
-        assert_eq!(a.len(), b.len(), "{what}: lengths");
-        let scale = b.iter().fold(0.0f32, |m, v| m.max(v.abs())).max(1e-3);
-        for (i, (x, y)) in a.iter().zip(b).enumerate() {
-            assert!(
-                (x - y).abs() <= tol * scale,
-                "{what}[{i}]: fused {x}, Burn {y}"
-            );
-        }
-    }
 
     /// Forward values, the parameters' gradients and the input's gradient of the fused passes
     /// equal Burn's autodiff graph of the same network on the loss `Σ c ⊙ net(x)`, for ReLU and
@@ -60,18 +78,10 @@ mod tests {
             };
             let net = Mlp::new(7, &arch, output, &device, &mut rng_from_seed(seed));
             let rows = 29;
-            let x_t = Tensor::<2>::random(
-                [rows, 7],
-                Distribution::Uniform(-1.0, 1.0),
-                &device.clone().without_autodiff(),
-            );
-            let x = to_vec(x_t.clone());
+            let x = super::seeded_values(rows * 7, 100 + seed, false);
+            let x_t = matrix(&x, rows, 7, &device.clone().without_autodiff());
             let d_out = net.output_dim();
-            let c = to_vec(Tensor::<2>::random(
-                [rows, d_out],
-                Distribution::Uniform(-1.0, 1.0),
-                &device.clone().without_autodiff(),
-            ));
+            let c = super::seeded_values(rows * d_out, 200 + seed, false);
 
             let x_ad = x_t.autodiff().require_grad();
             let out = net.forward(x_ad.clone());

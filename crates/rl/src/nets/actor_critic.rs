@@ -9,7 +9,7 @@ use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::tensor::Device;
 
 use crate::error::{Result, RlError};
-use crate::kernels::backward::{backward, Wanted};
+use crate::kernels::backward::{backward, param_grads, Wanted};
 use crate::kernels::forward::{forward, sized};
 use crate::kernels::grads::{sum_terms, MlpGrads};
 use crate::kernels::scratch::{concat_columns, with_scratch};
@@ -366,10 +366,7 @@ fn actor_term(
             q1,
             &scratch.input,
             &mut scratch.critic,
-            Wanted {
-                params: false,
-                input: true,
-            },
+            Wanted::INPUT,
             &mut scratch.input_grad,
         );
         let width = obs_dim + act_dim;
@@ -388,17 +385,7 @@ fn actor_term(
                 d_pre[r * act_dim + j] = d * (1.0 - p * p);
             }
         }
-        let grads = backward(
-            actor,
-            s,
-            &mut scratch.actor,
-            Wanted {
-                params: true,
-                input: false,
-            },
-            &mut scratch.input_grad,
-        )
-        .expect("parameter gradients were asked for");
+        let grads = param_grads(actor, s, &mut scratch.actor, &mut scratch.input_grad);
         (value, grads)
     })
 }
@@ -429,14 +416,13 @@ mod tests {
     /// actor's fused forward pass equals Burn's `Actor::forward`.
     #[test]
     fn fused_actor_step_equals_burns_graph() {
-        use burn::tensor::{Distribution, Tensor};
         let arch = NetArch::relu(&[24, 16]);
         let mut rng = rng_from_seed(8);
         let nets =
             ActorCriticNets::<Actor>::new(5, 3, 2, &arch, 1e-8, true, &Device::flex(), &mut rng);
         let rows = 13;
-        let s = Tensor::<2>::random([rows, 5], Distribution::Uniform(-1.0, 1.0), &nets.inner);
-        let obs = to_vec(s.clone());
+        let obs = crate::kernels::seeded_values(rows * 5, 14, false);
+        let s = crate::nets::tensors::matrix(&obs, rows, 5, &nets.inner);
         let action_l2 = 0.7;
 
         let critic = nets.critic.clone().no_grad();

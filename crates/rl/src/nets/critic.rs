@@ -6,7 +6,7 @@ use burn::optim::ModuleOptimizer;
 use burn::tensor::{Device, Tensor, TensorData};
 
 use crate::error::Result;
-use crate::kernels::backward::{backward, Wanted};
+use crate::kernels::backward::param_grads;
 use crate::kernels::forward::{forward, sized};
 use crate::kernels::grads::{sum_terms, MlpGrads};
 use crate::kernels::scratch::with_scratch;
@@ -198,17 +198,7 @@ fn squared_error_term(
             sum += diff * diff;
             *d = diff * slope;
         }
-        let grads = backward(
-            q,
-            x,
-            tape,
-            Wanted {
-                params: true,
-                input: false,
-            },
-            &mut s.input_grad,
-        )
-        .expect("parameter gradients were asked for");
+        let grads = param_grads(q, x, tape, &mut s.input_grad);
         (sum / n * scale, grads)
     })
 }

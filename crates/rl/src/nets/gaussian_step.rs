@@ -5,7 +5,7 @@
 
 use burn::optim::GradientsParams;
 
-use crate::kernels::backward::{backward, Wanted};
+use crate::kernels::backward::{backward, param_grads, Wanted};
 use crate::kernels::forward::{forward, sized, Tape};
 use crate::kernels::grads::{register_dense, MlpGrads};
 use crate::kernels::matmul::{matmul, product, Operand};
@@ -233,10 +233,7 @@ fn actor_term(
                 q,
                 &scratch.input,
                 tape,
-                Wanted {
-                    params: false,
-                    input: true,
-                },
+                Wanted::INPUT,
                 &mut scratch.input_grad,
             );
             for r in 0..n {
@@ -291,17 +288,7 @@ fn actor_term(
             Operand::transpose_of(view.log_std.weight(), m, view.log_std.d_in),
             true,
         );
-        let latent = backward(
-            &view.latent,
-            s,
-            &mut scratch.actor,
-            Wanted {
-                params: true,
-                input: false,
-            },
-            &mut scratch.input_grad,
-        )
-        .expect("parameter gradients were asked for");
+        let latent = param_grads(&view.latent, s, &mut scratch.actor, &mut scratch.input_grad);
         (
             value,
             GaussianGrads {
@@ -317,23 +304,13 @@ fn actor_term(
 #[cfg(test)]
 mod tests {
     use burn::module::Module;
-    use burn::tensor::{Device, Distribution, Tensor};
+    use burn::tensor::Device;
 
     use super::*;
+    use crate::kernels::{assert_close as close, seeded_values};
     use crate::nets::mlp::NetArch;
     use crate::nets::tensors::to_vec;
     use crate::rng::rng_from_seed;
-
-    fn close(got: &[f32], want: &[f32], tol: f32, what: &str) {
-        assert_eq!(got.len(), want.len(), "{what}: lengths");
-        let scale = want.iter().fold(1e-3f32, |m, v| m.max(v.abs()));
-        for (i, (g, w)) in got.iter().zip(want).enumerate() {
-            assert!(
-                (g - w).abs() <= tol * scale,
-                "{what}[{i}]: fused {g}, Burn {w}"
-            );
-        }
-    }
 
     /// The fused sample and actor step equal Burn's graph of `GaussianActor::sample` and of
     /// `mean(α log π − min_i Q_i)` on the whole batch (odd, so the halves differ in size) to f32
@@ -358,9 +335,12 @@ mod tests {
         ));
         let critic = Critic::new(5, 3, 2, &arch, &device, &mut rng);
         let rows = 13;
-        let s = Tensor::<2>::random([rows, 5], Distribution::Uniform(-1.0, 1.0), &inner);
-        let xi = Tensor::<2>::random([rows, 3], Distribution::Normal(0.0, 1.0), &inner);
-        let (obs, noise) = (to_vec(s.clone()), to_vec(xi.clone()));
+        let (obs, noise) = (
+            seeded_values(rows * 5, 12, false),
+            seeded_values(rows * 3, 13, true),
+        );
+        let s = crate::nets::tensors::matrix(&obs, rows, 5, &inner);
+        let xi = crate::nets::tensors::matrix(&noise, rows, 3, &inner);
         let alpha = 0.3f32;
 
         let (a, log_prob) = actor.sample(s.clone().autodiff(), xi.clone().autodiff());
