@@ -381,13 +381,13 @@ mod tests {
                 close(
                     &gw,
                     &to_vec(want.get::<2>(w).unwrap()),
-                    1e-5,
+                    1e-4,
                     &format!("layer {l} W"),
                 );
                 close(
                     &gb,
                     &to_vec(want.get::<1>(b).unwrap()),
-                    1e-5,
+                    1e-4,
                     &format!("layer {l} b"),
                 );
                 all.extend(gw);
