@@ -325,7 +325,7 @@ impl OffPolicyAlgorithm for Sac {
 
         // Soft target update of the critics θ' ← τθ + (1 − τ)θ' (no target actor).
         if step.is_multiple_of(c.target_update_interval) {
-            nets.soft_update_targets(c.tau);
+            nets.soft_update_critic_targets(c.tau);
         }
         core.times.polyak_s += clock.lap();
 

@@ -163,39 +163,24 @@ impl<A: ActorNet> ActorCriticNets<A> {
         self.critic_target = self.critic.valid();
     }
 
-    /// The soft target updates `θ' ← τθ + (1 − τ)θ'` (SPEC Eq. 4.26's targets): of critics and
-    /// target actor side by side on rayon's pool, or of the critic heads side by side when there
-    /// is no target actor (SAC); each target blended where it lies ([`polyak_update`]), so the
-    /// numbers are those of one blend of the whole modules.
-    pub fn soft_update_targets(&mut self, tau: f64) {
+    /// The soft target update `θ' ← τθ + (1 − τ)θ'` (SPEC Eq. 4.26's targets) of the critic
+    /// heads alone, side by side on rayon's pool, each blended where it lies
+    /// ([`polyak_update`]): the numbers of one blend of the whole critic. SAC's, which has no
+    /// target actor; DDPG and TD3 blend critics and target actor in
+    /// [`ActorCriticNets::step_actor_and_update_targets`], beside the actor's step.
+    pub fn soft_update_critic_targets(&mut self, tau: f64) {
         let critic_target = std::mem::take(&mut self.critic_target);
-        let Some(actor_target) = self.actor_target.take() else {
-            // SAC: the critic heads side by side instead, each blended where it lies.
-            let mut pairs: Vec<(&Mlp, Mlp)> = self
-                .critic
-                .q_nets
-                .iter()
-                .zip(critic_target.q_nets)
-                .collect();
-            let q_nets = for_each_mut(&mut pairs, &|(online, target): &mut (&Mlp, Mlp)| {
-                crate::parallel::denormals::flush_denormals();
-                polyak_update(*online, std::mem::take(target), tau)
-            });
-            self.critic_target = Critic { q_nets };
-            return;
-        };
-        let (critic_target, actor_target) = crate::parallel::warm_pool::join(
-            || {
-                crate::parallel::denormals::flush_denormals();
-                polyak_update(&self.critic, critic_target, tau)
-            },
-            || {
-                crate::parallel::denormals::flush_denormals();
-                polyak_update(&self.actor, actor_target, tau)
-            },
-        );
-        self.critic_target = critic_target;
-        self.actor_target = Some(actor_target);
+        let mut pairs: Vec<(&Mlp, Mlp)> = self
+            .critic
+            .q_nets
+            .iter()
+            .zip(critic_target.q_nets)
+            .collect();
+        let q_nets = for_each_mut(&mut pairs, &|(online, target): &mut (&Mlp, Mlp)| {
+            crate::parallel::denormals::flush_denormals();
+            polyak_update(*online, std::mem::take(target), tau)
+        });
+        self.critic_target = Critic { q_nets };
     }
 
     /// Writes the networks and optimizers into `dir`: `actor.bpk`, `actor_target.bpk` (when
@@ -271,7 +256,7 @@ impl ActorCriticNets<Actor> {
     /// One Adam step of the actor on `grads`, then the soft target updates `θ' ← τθ + (1 − τ)θ'`
     /// of critics and target actor: the critics' blend side by side with the actor's step and
     /// blend (it needs neither), each blended where it lies ([`polyak_update`]); the numbers of
-    /// the step followed by [`ActorCriticNets::soft_update_targets`].
+    /// the step followed by one blend of each whole module.
     pub fn step_actor_and_update_targets(
         &mut self,
         learning_rate: f64,
@@ -472,6 +457,74 @@ mod tests {
         }
     }
 
+    /// DDPG/TD3's actor step beside the critics' blend gives the numbers of the three one after
+    /// another (the actor's Adam step, then one blend of the whole critic and of the whole
+    /// actor), bit for bit, on one thread and on two.
+    #[test]
+    fn actor_step_beside_the_blend_equals_them_in_turn() {
+        let arch = NetArch::relu(&[6, 5]);
+        let device = Device::flex();
+        let (rows, tau, lr) = (7, 0.3, 1e-2);
+        let obs = crate::kernels::seeded_values(rows * 3, 5, false);
+        let build = || {
+            let mut rng = rng_from_seed(4);
+            let mut nets =
+                ActorCriticNets::<Actor>::new(3, 2, 2, &arch, 1e-8, true, &device, &mut rng);
+            // Targets unlike the online nets, so that a missed blend shows.
+            nets.critic_target = Critic::new(3, 2, 2, &arch, &nets.inner, &mut rng_from_seed(9));
+            nets.actor_target = Some(Actor::new(3, 2, &arch, &nets.inner, &mut rng_from_seed(10)));
+            nets
+        };
+        let actor_params = |actor: &Actor| -> Vec<f32> {
+            actor
+                .net
+                .layers
+                .iter()
+                .flat_map(|l| {
+                    let mut v = to_vec(l.weight.val());
+                    v.extend(to_vec(l.bias.as_ref().expect("bias").val()));
+                    v
+                })
+                .collect()
+        };
+
+        let mut want = build();
+        let (_, grads) = want.actor_loss_gradient(&obs, rows, 0.0);
+        step_in_place(&mut want.actor_optim, lr, &mut want.actor, grads);
+        let critic_target =
+            polyak_update(&want.critic, std::mem::take(&mut want.critic_target), tau);
+        let actor_target = polyak_update(&want.actor, want.actor_target.take().unwrap(), tau);
+        let (want_critic, want_actor, want_target) = (
+            params(&critic_target),
+            actor_params(&want.actor),
+            actor_params(&actor_target),
+        );
+        assert_ne!(want_target, actor_params(build().target_actor()));
+
+        for threads in [1, 2] {
+            let pool = armgym_env::rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let mut nets = build();
+            pool.install(|| {
+                let (_, grads) = nets.actor_loss_gradient(&obs, rows, 0.0);
+                nets.step_actor_and_update_targets(lr, grads, tau);
+            });
+            assert_eq!(
+                params(&nets.critic_target),
+                want_critic,
+                "{threads} threads"
+            );
+            assert_eq!(actor_params(&nets.actor), want_actor, "{threads} threads");
+            assert_eq!(
+                actor_params(nets.target_actor()),
+                want_target,
+                "{threads} threads"
+            );
+        }
+    }
+
     /// Without a target actor (SAC) the critic heads are blended side by side: the numbers of
     /// one blend of the whole critic, bit for bit, on one thread and on two.
     #[test]
@@ -491,7 +544,7 @@ mod tests {
                 .num_threads(threads)
                 .build()
                 .unwrap();
-            pool.install(|| nets.soft_update_targets(0.3));
+            pool.install(|| nets.soft_update_critic_targets(0.3));
             assert_eq!(params(&nets.critic_target), want, "{threads} threads");
         }
     }
