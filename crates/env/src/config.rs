@@ -21,6 +21,10 @@
 //! sphere_mode = "aabb"          # obstacle sphere checked as its AABB (thesis) | "ball" (exact)
 //! obstacle_margin = 0.002       # (m) added on every side of the obstacle: PyBullet's getAABB
 //!                               # of the thesis's convex sphere mesh (measured, pybullet 3.2.7)
+//! collision = "truncate"        # a step into the obstacle or the robot itself: "truncate"
+//!                               # (thesis: targets bootstrap through it) | "terminate" (a
+//!                               # terminal failure, beyond the thesis)
+//! collision_penalty = 0.0       # subtracted from the reward of a colliding step
 //! [environment.ik]
 //! preset = "thesis"             # "thesis": 5 waypoints, E < 1e-30 | "fast": 1 waypoint, E < 1e-20
 //! # any of these override the preset:
@@ -89,6 +93,37 @@ pub enum VelocityObservation {
     /// after a step that did not move): the last displacement, which the thesis's agents did
     /// not see.
     Mean,
+}
+
+/// What a step that collides (with the obstacle or the robot itself) does to the episode.
+///
+/// The thesis's code truncates: the episode stops and the agents' targets bootstrap through
+/// the colliding state as if the episode went on from there, so with the reward of Eq. 5.4
+/// (whose obstacle term `γ_O / (1 + ‖p − p_O‖)` varies by under 0.01 over a task) a path
+/// through the obstacle is worth what the same path would be worth without it, and nothing
+/// teaches an agent to go round. Its hand-made E2 spheres lie off the straight paths, so this
+/// never showed there; on a task whose sphere blocks the straight path (the derived E2 tasks)
+/// it does. `Terminate` with a [`EnvConfig::collision_penalty`] makes a collision a terminal
+/// failure that costs more than a detour.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CollisionEnd {
+    /// The episode is truncated (the thesis): `truncated`, the reason in `info.truncation`.
+    #[default]
+    Truncate,
+    /// The episode is terminated: `terminated`, not `truncated`, the reason still in
+    /// `info.truncation` (so [`crate::StepInfo::end_reason`] names the collision).
+    Terminate,
+}
+
+impl CollisionEnd {
+    /// `"truncate"` or `"terminate"`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            CollisionEnd::Truncate => "truncate",
+            CollisionEnd::Terminate => "terminate",
+        }
+    }
 }
 
 /// Named IK settings.
@@ -246,6 +281,13 @@ pub struct EnvConfig {
     /// mesh's bounds plus 2 mm per side at every scale (measured with pybullet 3.2.7:
     /// `results/pybullet-check/`). 0: the bare sphere or its bare AABB.
     pub obstacle_margin: f64,
+    /// What a colliding step does to the episode (truncates it, as the thesis).
+    pub collision: CollisionEnd,
+    /// Subtracted from the reward of a step that collides with the obstacle or the robot
+    /// itself (0, as the thesis). Hindsight relabelling recomputes rewards from the goals
+    /// alone ([`crate::EnvSpec::compute_reward`]), so a relabelled colliding step carries no
+    /// penalty.
+    pub collision_penalty: f64,
 }
 
 impl Default for EnvConfig {
@@ -266,6 +308,8 @@ impl Default for EnvConfig {
             normalize_observations: false,
             sphere_mode: SphereMode::Aabb,
             obstacle_margin: 0.002,
+            collision: CollisionEnd::Truncate,
+            collision_penalty: 0.0,
         }
     }
 }
@@ -356,6 +400,15 @@ impl EnvConfig {
             return bad(
                 "obstacle_margin",
                 format!("a finite margin >= 0 [m], got {}", self.obstacle_margin),
+            );
+        }
+        if !non_negative(self.collision_penalty) {
+            return bad(
+                "collision_penalty",
+                format!(
+                    "a finite penalty >= 0 (subtracted from the reward), got {}",
+                    self.collision_penalty
+                ),
             );
         }
         if !positive(self.step_duration) {

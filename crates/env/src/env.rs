@@ -1,7 +1,7 @@
 //! One environment: its state, the step and the reset (THESIS_CODE.md §1.3–§1.5), and
 //! [`Env`], a single copy with an explicit reset (no autoreset) for debugging and rollouts.
 
-use crate::config::VelocityObservation;
+use crate::config::{CollisionEnd, VelocityObservation};
 use crate::spec::EnvSpec;
 use crate::{EnvError, ACTION_LEN, OBS_LEN};
 use armgym_collision::{
@@ -87,8 +87,8 @@ pub struct StepInfo {
     /// Distance to the target strictly below the success distance (the thesis's
     /// `info['is_success']`), also when success does not terminate.
     pub is_success: bool,
-    /// Why the step truncated the episode; `None` when it did not. Never
-    /// [`EndReason::Success`]. A step can be both terminated and truncated (an IK step that
+    /// Why the step truncated the episode, or the collision that terminated it (with
+    /// `collision = "terminate"`); `None` when neither. Never [`EndReason::Success`]. A step can be both terminated and truncated (an IK step that
     /// failed but still ended within the success distance), as in the thesis's code.
     pub truncation: Option<EndReason>,
     /// The truncation came from a swept sample along the motion, not from its end.
@@ -105,9 +105,10 @@ pub struct StepInfo {
 
 impl StepInfo {
     /// How the episode ended at this step, if it did: [`EndReason::Success`] when the step
-    /// terminated it, else the truncation reason.
+    /// terminated it within the success distance, else the failure or truncation reason (a
+    /// collision that terminates, with `collision = "terminate"`, names the collision).
     pub fn end_reason(&self, terminated: bool) -> Option<EndReason> {
-        if terminated {
+        if terminated && (self.is_success || self.truncation.is_none()) {
             Some(EndReason::Success)
         } else {
             self.truncation
@@ -259,9 +260,17 @@ impl EnvState {
         }
         self.steps += 1;
         let distance = (self.p - self.goal).norm();
-        let reward = spec.reward(&self.p, &self.goal);
+        let collided = matches!(
+            truncation,
+            Some(EndReason::Obstacle | EndReason::SelfCollision)
+        );
+        let mut reward = spec.reward(&self.p, &self.goal);
+        if collided {
+            reward -= cfg.collision_penalty;
+        }
         let is_success = distance < cfg.success_distance;
-        let terminated = cfg.terminate_on_success && is_success;
+        let collision_terminates = collided && cfg.collision == CollisionEnd::Terminate;
+        let terminated = (cfg.terminate_on_success && is_success) || collision_terminates;
         if truncation.is_none() && self.steps >= cfg.max_steps {
             truncation = Some(EndReason::TimeLimit);
         }
@@ -269,7 +278,7 @@ impl EnvState {
         Outcome {
             reward,
             terminated,
-            truncated: truncation.is_some(),
+            truncated: truncation.is_some() && !collision_terminates,
             info: StepInfo {
                 is_success,
                 truncation,

@@ -65,7 +65,9 @@ pub mod stdio;
 pub mod task;
 mod vec_env;
 
-pub use config::{EnvConfig, IkConfig, IkPreset, JointProfile, RewardKind, VelocityObservation};
+pub use config::{
+    CollisionEnd, EnvConfig, IkConfig, IkPreset, JointProfile, RewardKind, VelocityObservation,
+};
 pub use env::{env_rng, EndReason, Env, EnvRng, Step, StepInfo};
 pub use error::EnvError;
 pub use experiment::Experiment;

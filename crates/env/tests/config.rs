@@ -28,6 +28,8 @@ fn defaults_are_the_thesis_code() {
     assert_eq!(c.sphere_mode, SphereMode::Aabb);
     assert_eq!(c.velocity, VelocityObservation::Final);
     assert_eq!(c.obstacle_margin, 0.002);
+    assert_eq!(c.collision, armgym_env::CollisionEnd::Truncate);
+    assert_eq!(c.collision_penalty, 0.0);
     let o = c.ik.options();
     assert_eq!(o.ik.method, armgym_kinematics::IkMethod::LevenbergMarquardt);
     assert_eq!(o.ik.waypoints, 5);
@@ -90,6 +92,14 @@ fn toml_keys_override_and_unknown_keys_are_errors() {
         (
             "obstacle_margin = -0.001",
             &["x.toml", "obstacle_margin", ">= 0"],
+        ),
+        (
+            "collision_penalty = -1.0",
+            &["x.toml", "collision_penalty", ">= 0"],
+        ),
+        (
+            "collision = \"stop\"",
+            &["x.toml", "stop", "truncate", "terminate"],
         ),
     ] {
         match EnvConfig::parse(text, Path::new("x.toml")) {

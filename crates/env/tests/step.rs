@@ -7,7 +7,8 @@ mod common;
 use armgym_collision::Obstacle;
 use armgym_env::policy::{proportional, random_actions};
 use armgym_env::{
-    EndReason, Env, EnvConfig, EnvSpec, JointProfile, RewardKind, VelocityObservation, OBS_LEN,
+    CollisionEnd, EndReason, Env, EnvConfig, EnvSpec, JointProfile, RewardKind,
+    VelocityObservation, OBS_LEN,
 };
 use armgym_kinematics::fk;
 use common::{custom, spec};
@@ -285,6 +286,78 @@ fn the_obstacle_truncates() {
     assert_eq!(s.reward_kind(), RewardKind::E2);
     let st = Env::new(s, 0, 0).step([-1.0, 0.0, 0.0]);
     assert_eq!(st.info.truncation, Some(EndReason::Obstacle));
+}
+
+/// `collision = "terminate"` makes the same colliding steps terminal failures: the same
+/// motion and observation, `terminated` and not `truncated`, the reason still named, and the
+/// reward lower by exactly `collision_penalty`; the steps that do not collide are untouched.
+#[test]
+fn a_collision_can_terminate_with_a_penalty() {
+    let penalised = |task: &str| EnvConfig {
+        collision: CollisionEnd::Terminate,
+        collision_penalty: 0.75,
+        ..EnvConfig::for_task(task)
+    };
+    // The obstacle: E2 as shipped, driven straight down through its sphere.
+    let goal = [0.325, -0.10, 0.10];
+    let run = |cfg: EnvConfig| {
+        let s = spec("ur3", cfg);
+        let mut env = Env::new(s.clone(), 0, 0);
+        let mut obs = env.reset_with_target(goal);
+        let mut steps = Vec::new();
+        for _ in 0..10 {
+            let st = env.step(proportional(&s, &obs));
+            obs = st.obs;
+            let end = st.truncated || st.terminated;
+            steps.push(st);
+            if end {
+                return steps;
+            }
+        }
+        panic!("no end");
+    };
+    let (thesis, ours) = (run(EnvConfig::for_task("e2")), run(penalised("e2")));
+    assert_eq!(thesis.len(), ours.len());
+    assert!(ours.len() > 1, "the first steps are free of the obstacle");
+    for (a, b) in thesis.iter().zip(&ours).take(ours.len() - 1) {
+        assert_eq!(
+            (a.obs, a.reward, a.terminated, a.truncated),
+            (b.obs, b.reward, b.terminated, b.truncated)
+        );
+    }
+    let (a, b) = (thesis.last().unwrap(), ours.last().unwrap());
+    assert!(a.truncated && !a.terminated);
+    assert!(b.terminated && !b.truncated && !b.info.is_success);
+    assert_eq!(a.obs, b.obs);
+    assert_eq!(b.reward, a.reward - 0.75);
+    assert_eq!(b.info.truncation, Some(EndReason::Obstacle));
+    assert_eq!(b.info.end_reason(b.terminated), Some(EndReason::Obstacle));
+
+    // The robot itself.
+    let step = |cfg: EnvConfig| {
+        let s = custom("ur3", &UR3_NEAR_SELF_COLLISION, 1.0, None, cfg);
+        Env::new(s, 0, 0).step([0.0, 1.0, 0.0])
+    };
+    let (a, b) = (step(EnvConfig::default()), step(penalised("e1")));
+    assert!(a.truncated && !a.terminated);
+    assert!(b.terminated && !b.truncated);
+    assert_eq!(a.obs, b.obs);
+    assert_eq!(b.reward, a.reward - 0.75);
+    assert_eq!(
+        b.info.end_reason(b.terminated),
+        Some(EndReason::SelfCollision)
+    );
+
+    // Leaving the Search box is no collision: truncated, unpenalised.
+    let s = spec("ur3", penalised("e1"));
+    let mut env = Env::new(s, 0, 0);
+    let st = (0..20)
+        .map(|_| env.step([0.0, 0.0, 1.0]))
+        .find(|st| st.truncated || st.terminated)
+        .expect("the box is left within 20 steps");
+    assert_eq!(st.info.truncation, Some(EndReason::OutsideSearch));
+    assert!(st.truncated && !st.terminated);
+    assert_eq!(st.reward, -(st.info.distance as f32));
 }
 
 #[test]

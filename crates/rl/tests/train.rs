@@ -42,6 +42,8 @@ fn assert_written_out(r: &Resolved, path: &Path) {
         "normalize_observations",
         "sphere_mode",
         "obstacle_margin",
+        "collision",
+        "collision_penalty",
     ] {
         assert!(env.contains_key(key), "{name}: environment.{key}");
     }
