@@ -3,6 +3,7 @@
 both actors beside the straight-line controller on the same 100 targets.
 
     python3 results/derived-tasks/runs_table.py results/sweeps/new_arms [more outputs or run dirs]
+    python3 results/derived-tasks/runs_table.py --collision RUN_DIR...   # with a collision column
 """
 import glob
 import json
@@ -30,14 +31,25 @@ def cell(p):
     )
 
 
+def collision(c):
+    """`environment.collision` and its penalty (runs from before the keys truncate, unpenalised)."""
+    env = c["environment"]
+    return "%s, %g" % (env.get("collision", "truncate"), env.get("collision_penalty", 0.0))
+
+
 def main():
+    args = sys.argv[1:]
+    with_collision = "--collision" in args
+    args = [a for a in args if a != "--collision"]
     print(
-        "| robot file | task | algorithm | seed | steps | first step at criterion | final success"
+        "| robot file | task | algorithm | seed | steps |"
+        + (" collision, penalty |" if with_collision else "")
+        + " first step at criterion | final success"
         " | share of rows at criterion | prediction, trained actor | target actor |"
         " straight line |"
     )
-    print("|---|---|---|---:|---:|---:|---:|---:|---|---|---|")
-    for root in sys.argv[1:]:
+    print("|---|---|---|---:|---:|" + ("---|" if with_collision else "") + "---:|---:|---:|---|---|---|")
+    for root in args:
         # A sweep's output (<out>/<experiment>/<variant>/seed<S>) or a run directory itself.
         if os.path.isfile(os.path.join(root, "summary.json")):
             dirs = [root]
@@ -55,13 +67,16 @@ def main():
             straight = online["straight_line"] if online else None
             first = s["first_step_at_criterion"]
             print(
-                "| %s | %s | %s | %d | %d | %s | %.2f | %.1f %% | %s | %s | %s |"
-                % (
+                "| %s | %s | %s | %d | %d |" % (
                     c["robot"]["file"],
                     c["environment"]["task"],
                     c["agent"]["algorithm"].upper(),
                     c["training"]["seed"],
                     s["total_timesteps"],
+                )
+                + (" %s |" % collision(c) if with_collision else "")
+                + " %s | %.2f | %.1f %% | %s | %s | %s |"
+                % (
                     "never" if first is None else str(first),
                     s["final_success_rate"],
                     100 * s["fraction_at_criterion"],
