@@ -144,6 +144,29 @@ fn the_utd2_experiments_differ_from_the_published_ones_only_in_the_update_schedu
     assert_eq!(n, 2);
 }
 
+/// `ur3_e2_derived_ddpg.toml` is the published E2 DDPG experiment on the derived task with a
+/// collision a terminal, penalised failure, and nothing else changed.
+#[test]
+fn the_derived_e2_experiment_differs_from_the_published_one_only_in_task_and_collision() {
+    let derived = load("ur3_e2_derived_ddpg.toml", &[]);
+    let published = load("ur3_e2_ddpg.toml", &[]);
+    assert_ne!(derived.document, published.document);
+    let set = load(
+        "ur3_e2_ddpg.toml",
+        &[
+            "environment.task=\"e2_derived\"".to_string(),
+            "environment.collision=\"terminate\"".to_string(),
+            "environment.collision_penalty=1.0".to_string(),
+        ],
+    );
+    assert_eq!(derived.document, set.document);
+    assert_eq!(derived.run, set.run);
+    assert_eq!(
+        derived.experiment.environment.collision,
+        armgym_env::CollisionEnd::Terminate
+    );
+}
+
 fn small(seed: u64) -> Vec<String> {
     [
         "training.total_timesteps=400".to_string(),
