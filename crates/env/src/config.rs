@@ -286,7 +286,7 @@ pub struct EnvConfig {
     /// Subtracted from the reward of a step that collides with the obstacle or the robot
     /// itself (0, as the thesis). Hindsight relabelling recomputes rewards from the goals
     /// alone ([`crate::EnvSpec::compute_reward`]), so a relabelled colliding step carries no
-    /// penalty.
+    /// penalty (its `terminated` flag is kept as stored).
     pub collision_penalty: f64,
 }
 

@@ -195,4 +195,15 @@ fn reach_compute_terminated_is_the_step_rule() {
     let env = ur3_e1(false);
     let mut t = [false];
     assert!(!env.compute_terminated(&[0.3, 0.0, 0.1], &[0.3, 0.0, 0.1], &mut t));
+
+    // A collision terminates too (`collision = "terminate"`), which the goals cannot tell: the
+    // stored flags are kept.
+    let robot = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/ur3.toml");
+    let config = armgym_env::EnvConfig {
+        collision: armgym_env::CollisionEnd::Terminate,
+        ..armgym_env::EnvConfig::for_task("e1")
+    };
+    let spec = armgym_env::EnvSpec::load(&robot, config).expect("UR3 loads");
+    let env = ReachVecEnv::new(Arc::new(spec), 1, 7);
+    assert!(!env.compute_terminated(&[0.3, 0.0, 0.1], &[0.3, 0.0, 0.1], &mut t));
 }

@@ -59,8 +59,9 @@ pub fn run_path(spec: &Arc<EnvSpec>, via: &[Vector3<f64>], goal: &Vector3<f64>) 
                 min_sv = 0.0;
             }
         }
-        // Passing close to the target on the way to a via-point is a success too.
-        if s.terminated || s.info.is_success {
+        // Passing close to the target on the way to a via-point is a success too. (Success,
+        // not `terminated`: with `collision = "terminate"` a collision terminates as well.)
+        if s.info.is_success {
             return PathOutcome {
                 reached: true,
                 failure: None,
@@ -68,7 +69,7 @@ pub fn run_path(spec: &Arc<EnvSpec>, via: &[Vector3<f64>], goal: &Vector3<f64>) 
                 steps: s.info.episode_length,
             };
         }
-        if s.truncated {
+        if s.truncated || s.terminated {
             return PathOutcome {
                 reached: false,
                 failure: s.info.truncation,
@@ -99,5 +100,30 @@ pub fn dominant_failure(outcomes: &[PathOutcome]) -> String {
             outcomes.len()
         ),
         _ => "every probe was reached".to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{CollisionEnd, EnvConfig};
+    use std::path::Path;
+
+    /// A straight path into UR3's E2 sphere fails by the obstacle whether the collision
+    /// truncates (the thesis) or terminates the episode: a terminal collision is no success.
+    #[test]
+    fn a_terminal_collision_is_no_success() {
+        let robot = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/ur3.toml");
+        let goal = Vector3::new(0.325, -0.10, 0.10);
+        for collision in [CollisionEnd::Truncate, CollisionEnd::Terminate] {
+            let config = EnvConfig {
+                collision,
+                ..EnvConfig::for_task("e2")
+            };
+            let spec = Arc::new(EnvSpec::load(&robot, config).expect("UR3 loads"));
+            let out = run_path(&spec, &[], &goal);
+            assert!(!out.reached, "{collision:?}");
+            assert_eq!(out.failure, Some(EndReason::Obstacle), "{collision:?}");
+        }
     }
 }

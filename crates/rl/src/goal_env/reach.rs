@@ -123,8 +123,10 @@ impl GoalVecEnv for ReachVecEnv {
 
     fn compute_terminated(&self, achieved: &[f32], desired: &[f32], out: &mut [bool]) -> bool {
         // The step's own rule (env.rs `EnvState::step`): terminated = terminate_on_success and
-        // distance strictly below the success distance.
-        if !self.spec.config().terminate_on_success {
+        // distance strictly below the success distance. With `collision = "terminate"` a
+        // collision terminates too, which the goals cannot tell: the stored flags are kept.
+        let cfg = self.spec.config();
+        if !cfg.terminate_on_success || cfg.collision == armgym_env::CollisionEnd::Terminate {
             return false;
         }
         for ((a, d), t) in achieved
