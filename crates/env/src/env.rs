@@ -88,8 +88,9 @@ pub struct StepInfo {
     /// `info['is_success']`), also when success does not terminate.
     pub is_success: bool,
     /// Why the step truncated the episode, or the collision that terminated it (with
-    /// `collision = "terminate"`); `None` when neither. Never [`EndReason::Success`]. A step can be both terminated and truncated (an IK step that
-    /// failed but still ended within the success distance), as in the thesis's code.
+    /// `collision = "terminate"`); `None` when neither. Never [`EndReason::Success`]. A step
+    /// can be both terminated and truncated (an IK step that failed but still ended within the
+    /// success distance), as in the thesis's code.
     pub truncation: Option<EndReason>,
     /// The truncation came from a swept sample along the motion, not from its end.
     pub swept: bool,
