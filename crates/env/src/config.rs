@@ -23,8 +23,10 @@
 //!                               # of the thesis's convex sphere mesh (measured, pybullet 3.2.7)
 //! collision = "truncate"        # a step into the obstacle or the robot itself: "truncate"
 //!                               # (thesis: targets bootstrap through it) | "terminate" (a
-//!                               # terminal failure, beyond the thesis)
-//! collision_penalty = 0.0       # subtracted from the reward of a colliding step
+//!                               # terminal failure, beyond the thesis); default: the task's
+//!                               # rule (derived E2 tasks: "terminate"), else "truncate"
+//! collision_penalty = 0.0       # subtracted from the reward of a colliding step; default:
+//!                               # the task's, else 0
 //! [environment.ik]
 //! preset = "thesis"             # "thesis": 5 waypoints, E < 1e-30 | "fast": 1 waypoint, E < 1e-20
 //! # any of these override the preset:
@@ -124,6 +126,11 @@ impl CollisionEnd {
             CollisionEnd::Terminate => "terminate",
         }
     }
+}
+
+/// What a `collision_penalty` key must be, for messages: `got` is the value found.
+pub(crate) fn collision_penalty_expected(got: f64) -> String {
+    format!("a finite penalty >= 0 (subtracted from the reward), got {got}")
 }
 
 /// Named IK settings.
@@ -281,13 +288,18 @@ pub struct EnvConfig {
     /// mesh's bounds plus 2 mm per side at every scale (measured with pybullet 3.2.7:
     /// `results/pybullet-check/`). 0: the bare sphere or its bare AABB.
     pub obstacle_margin: f64,
-    /// What a colliding step does to the episode (truncates it, as the thesis).
-    pub collision: CollisionEnd,
+    /// What a colliding step does to the episode; `None`: the task's rule
+    /// ([`crate::Task::collision`]), else truncation, as the thesis. Resolved in
+    /// [`crate::EnvSpec::collision`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub collision: Option<CollisionEnd>,
     /// Subtracted from the reward of a step that collides with the obstacle or the robot
-    /// itself (0, as the thesis). Hindsight relabelling recomputes rewards from the goals
-    /// alone ([`crate::EnvSpec::compute_reward`]), so a relabelled colliding step carries no
+    /// itself; `None`: the task's ([`crate::Task::collision_penalty`]), else 0, as the thesis.
+    /// Hindsight relabelling recomputes rewards from the goals alone
+    /// ([`crate::EnvSpec::compute_reward`]), so a relabelled colliding step carries no
     /// penalty (its `terminated` flag is kept as stored).
-    pub collision_penalty: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub collision_penalty: Option<f64>,
 }
 
 impl Default for EnvConfig {
@@ -308,16 +320,16 @@ impl Default for EnvConfig {
             normalize_observations: false,
             sphere_mode: SphereMode::Aabb,
             obstacle_margin: 0.002,
-            collision: CollisionEnd::Truncate,
-            collision_penalty: 0.0,
+            collision: None,
+            collision_penalty: None,
         }
     }
 }
 
 impl EnvConfig {
     /// The same configuration with the IK settings written out ([`IkConfig::explicit`]):
-    /// serialised, every key of the `[environment]` section is present but `reward` when it
-    /// follows the task.
+    /// serialised, every key of the `[environment]` section is present but `reward`,
+    /// `collision` and `collision_penalty` when they follow the task.
     pub fn explicit(&self) -> EnvConfig {
         EnvConfig {
             ik: self.ik.explicit(),
@@ -402,14 +414,8 @@ impl EnvConfig {
                 format!("a finite margin >= 0 [m], got {}", self.obstacle_margin),
             );
         }
-        if !non_negative(self.collision_penalty) {
-            return bad(
-                "collision_penalty",
-                format!(
-                    "a finite penalty >= 0 (subtracted from the reward), got {}",
-                    self.collision_penalty
-                ),
-            );
+        if let Some(p) = self.collision_penalty.filter(|&p| !non_negative(p)) {
+            return bad("collision_penalty", collision_penalty_expected(p));
         }
         if !positive(self.step_duration) {
             return bad(

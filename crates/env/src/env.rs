@@ -267,10 +267,10 @@ impl EnvState {
         );
         let mut reward = spec.reward(&self.p, &self.goal);
         if collided {
-            reward -= cfg.collision_penalty;
+            reward -= spec.collision_penalty();
         }
         let is_success = distance < cfg.success_distance;
-        let collision_terminates = collided && cfg.collision == CollisionEnd::Terminate;
+        let collision_terminates = collided && spec.collision() == CollisionEnd::Terminate;
         let terminated = (cfg.terminate_on_success && is_success) || collision_terminates;
         if truncation.is_none() && self.steps >= cfg.max_steps {
             truncation = Some(EndReason::TimeLimit);

@@ -3,7 +3,9 @@
 //! options, the swept sample times, the observation scaling). Shared by every copy of the
 //! environment (`Arc<EnvSpec>`).
 
-use crate::config::{EnvConfig, JointProfile, RewardKind};
+use crate::config::{
+    collision_penalty_expected, CollisionEnd, EnvConfig, JointProfile, RewardKind,
+};
 use crate::task::{load_robot_with_tasks, Task};
 use crate::{EnvError, OBS_LEN};
 use armgym_collision::{CollisionModel, InformedIkOptions, Obstacles};
@@ -22,6 +24,8 @@ pub struct EnvSpec {
     task: Task,
     config: EnvConfig,
     reward: RewardKind,
+    collision: CollisionEnd,
+    collision_penalty: f64,
     ik: InformedIkOptions,
     home_rotation: Rotation3<f64>,
     home_position: Vector3<f64>,
@@ -40,7 +44,8 @@ impl EnvSpec {
     ///
     /// # Errors
     /// As [`EnvConfig::validate`] (file `<config>`); [`EnvError::Invalid`] for reward `e2` on a
-    /// task without an obstacle, or a home configuration of the wrong length.
+    /// task without an obstacle, a home configuration of the wrong length, or a task's
+    /// collision penalty that is negative or not finite.
     pub fn new(
         robot: Robot,
         model: CollisionModel,
@@ -71,6 +76,19 @@ impl EnvSpec {
             (None, Some(_)) => RewardKind::E2,
             (None, None) => RewardKind::E1,
         };
+        // Each key of the collision rule: the experiment's, else the task's, else the thesis's.
+        let collision = config.collision.or(task.collision).unwrap_or_default();
+        let collision_penalty = config
+            .collision_penalty
+            .or(task.collision_penalty)
+            .unwrap_or(0.0);
+        if !(collision_penalty.is_finite() && collision_penalty >= 0.0) {
+            return Err(EnvError::Invalid {
+                file: file.into(),
+                key: format!("tasks.{}.collision_penalty", task.name),
+                expected: collision_penalty_expected(collision_penalty),
+            });
+        }
         let home = fk(&robot, &task.home)?;
         let obstacles = Obstacles {
             items: task.obstacle.into_iter().collect(),
@@ -100,6 +118,8 @@ impl EnvSpec {
             task,
             config,
             reward,
+            collision,
+            collision_penalty,
             sweep,
             pos_offset,
             pos_scale,
@@ -156,6 +176,16 @@ impl EnvSpec {
     /// The reward in force (resolved from the configuration and the task).
     pub fn reward_kind(&self) -> RewardKind {
         self.reward
+    }
+    /// The collision rule in force: `environment.collision`, else the task's, else
+    /// [`CollisionEnd::Truncate`] (the thesis).
+    pub fn collision(&self) -> CollisionEnd {
+        self.collision
+    }
+    /// The penalty of a colliding step in force: `environment.collision_penalty`, else the
+    /// task's, else 0 (the thesis).
+    pub fn collision_penalty(&self) -> f64 {
+        self.collision_penalty
     }
     /// The solver options of a step.
     pub fn ik_options(&self) -> &InformedIkOptions {

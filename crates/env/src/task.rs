@@ -7,15 +7,25 @@
 //! search = { center = [0.325, 0.0, 0.17], size = [0.2, 0.35, 0.3] }   # world frame (m)
 //! target = { center = [0.325, 0.1, 0.1], size = [0.125, 0.1, 0.125] }
 //! obstacle = { center = [0.325, -0.1, 0.2], radius = 0.015 }   # optional; or size = [..]
+//! collision = "terminate"      # optional: the task's collision rule, "truncate" | "terminate"
+//! collision_penalty = 1.0      # optional: subtracted from a colliding step's reward (>= 0)
 //! source = "where the numbers come from"                       # optional
 //! ```
+//!
+//! `collision` and `collision_penalty` are what an experiment's `[environment]` keys of the
+//! same names default to on this task (an experiment's own value wins). The thesis's tasks
+//! have none (its rule: truncate, no penalty); `armgym task derive` writes `"terminate"` and
+//! 1.0 into the E2 tasks it derives, whose spheres block straight paths, because under
+//! truncation the agents' targets bootstrap through the sphere and nothing teaches them to go
+//! round it (`results/derived-e2-collision/`).
 //!
 //! Boxes are axis-aligned, given by centre and full edge lengths (the thesis's
 //! `Environment.py` convention), and inclusive. The Target box must lie inside the Search box
 //! and the home's end-effector position inside the Search box, so that every episode starts
 //! in a legal state and every target can be reached without leaving it.
 
-use crate::EnvError;
+use crate::config::collision_penalty_expected;
+use crate::{CollisionEnd, EnvError};
 use armgym_collision::{Aabb, CollisionModel, Obstacle};
 use armgym_kinematics::{fk, JointVector, Robot, RobotDocument};
 use nalgebra::Vector3;
@@ -44,6 +54,12 @@ pub struct Task {
     pub target: Aabb,
     /// The obstacle, if any (E2: a sphere).
     pub obstacle: Option<Obstacle>,
+    /// The task's collision rule, the default of [`crate::EnvConfig::collision`] (`None`:
+    /// truncate, as the thesis).
+    pub collision: Option<CollisionEnd>,
+    /// The task's collision penalty, the default of [`crate::EnvConfig::collision_penalty`]
+    /// (`None`: 0, as the thesis). Finite and `>= 0`.
+    pub collision_penalty: Option<f64>,
 }
 
 /// The part of a robot file this crate reads (other keys are ignored here and checked by
@@ -60,6 +76,8 @@ struct TaskSpec {
     search: BoxSpec,
     target: BoxSpec,
     obstacle: Option<ObstacleSpec>,
+    collision: Option<CollisionEnd>,
+    collision_penalty: Option<f64>,
     #[allow(dead_code)]
     source: Option<String>,
 }
@@ -110,6 +128,8 @@ impl Task {
             search,
             target,
             obstacle,
+            collision: None,
+            collision_penalty: None,
         };
         task.validate(robot, file, &format!("tasks.{name}"))?;
         Ok(task)
@@ -295,6 +315,8 @@ fn task_of_spec(robot: &Robot, file: &Path, name: &str, spec: TaskSpec) -> Resul
         search: spec.search,
         target: spec.target,
         obstacle: spec.obstacle,
+        collision: spec.collision,
+        collision_penalty: spec.collision_penalty,
     };
     build_task(
         robot,
@@ -311,6 +333,8 @@ struct TaskParts {
     search: BoxSpec,
     target: BoxSpec,
     obstacle: Option<ObstacleSpec>,
+    collision: Option<CollisionEnd>,
+    collision_penalty: Option<f64>,
 }
 
 /// A task from its parts; `prefix` names its table in messages (`tasks.e1`, `task`).
@@ -394,6 +418,16 @@ fn build_task(
             }
         }
     };
+    if let Some(p) = spec
+        .collision_penalty
+        .filter(|p| !(p.is_finite() && *p >= 0.0))
+    {
+        return Err(invalid(
+            file,
+            key("collision_penalty"),
+            collision_penalty_expected(p),
+        ));
+    }
     let task = Task {
         name: name.to_string(),
         home_name,
@@ -401,6 +435,8 @@ fn build_task(
         search,
         target,
         obstacle,
+        collision: spec.collision,
+        collision_penalty: spec.collision_penalty,
     };
     task.validate(robot, file, prefix)?;
     Ok(task)
@@ -484,6 +520,8 @@ struct InlineSpec {
     search: BoxSpec,
     target: BoxSpec,
     obstacle: Option<ObstacleSpec>,
+    collision: Option<CollisionEnd>,
+    collision_penalty: Option<f64>,
     pairs: Option<Vec<[i64; 2]>>,
     #[allow(dead_code)]
     source: Option<String>,
@@ -532,6 +570,8 @@ impl InlineTask {
             search: spec.search,
             target: spec.target,
             obstacle: spec.obstacle,
+            collision: spec.collision,
+            collision_penalty: spec.collision_penalty,
         };
         let task = build_task(robot, file, prefix, &spec.name, String::new(), home, parts)?;
         let pairs = spec.pairs.map(|list| {

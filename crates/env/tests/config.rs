@@ -28,8 +28,9 @@ fn defaults_are_the_thesis_code() {
     assert_eq!(c.sphere_mode, SphereMode::Aabb);
     assert_eq!(c.velocity, VelocityObservation::Final);
     assert_eq!(c.obstacle_margin, 0.002);
-    assert_eq!(c.collision, armgym_env::CollisionEnd::Truncate);
-    assert_eq!(c.collision_penalty, 0.0);
+    // The collision rule follows the task unless given (EnvSpec resolves it).
+    assert_eq!(c.collision, None);
+    assert_eq!(c.collision_penalty, None);
     let o = c.ik.options();
     assert_eq!(o.ik.method, armgym_kinematics::IkMethod::LevenbergMarquardt);
     assert_eq!(o.ik.waypoints, 5);

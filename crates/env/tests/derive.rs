@@ -8,7 +8,9 @@ mod common;
 use armgym_collision::{check_configuration, CollisionScratch, Obstacles};
 use armgym_env::derive::{derive_tasks, output, Derivation, DeriveError, DeriveOptions};
 use armgym_env::policy::proportional;
-use armgym_env::{load_robot_with_tasks, EndReason, Env, EnvConfig, EnvSpec, InlineTask, Task};
+use armgym_env::{
+    load_robot_with_tasks, CollisionEnd, EndReason, Env, EnvConfig, EnvSpec, InlineTask, Task,
+};
 use armgym_kinematics::{jacobian, parse_robot, singularity};
 use common::robot_file;
 use rand::{Rng, SeedableRng};
@@ -67,10 +69,8 @@ fn episode(spec: &Arc<EnvSpec>, goal: [f64; 3]) -> (Option<EndReason>, f64, bool
         self_collides |= check.self_collision.is_some();
         let j = jacobian(spec.robot(), &q).unwrap();
         min_sv = min_sv.min(singularity(spec.robot(), &j).min_singular_value);
-        if s.terminated {
-            return (None, min_sv, self_collides);
-        }
-        if s.truncated {
+        // The reason is kept whether a collision truncates or (derived E2) terminates.
+        if s.terminated || s.truncated {
             return (s.info.truncation, min_sv, self_collides);
         }
     }
@@ -138,6 +138,12 @@ fn derived_e2_sphere_blocks_a_share_and_detours_exist() {
         assert!((0.2..=0.4).contains(&hit), "{name}: hit share {hit}");
         assert_eq!(s.detour_success, Some(1.0), "{name}");
         let spec = spec_of(&d, &e2.task);
+        // It carries the collision rule under which going round is learnable.
+        assert_eq!(
+            (spec.collision(), spec.collision_penalty()),
+            (CollisionEnd::Terminate, 1.0),
+            "{name}"
+        );
         let mut scratch = CollisionScratch::default();
         let home_check = check_configuration(
             spec.robot(),

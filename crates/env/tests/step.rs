@@ -288,14 +288,105 @@ fn the_obstacle_truncates() {
     assert_eq!(st.info.truncation, Some(EndReason::Obstacle));
 }
 
+/// A task's `collision` and `collision_penalty` are what the environment's keys default to,
+/// key by key, and an experiment's own values win; the thesis's tasks have none (truncate, 0).
+/// Stepping under a task's rule is stepping under the same rule given as keys.
+#[test]
+fn a_task_s_collision_rule_applies_unless_the_experiment_sets_its_own() {
+    use CollisionEnd::{Terminate, Truncate};
+    let thesis = spec("ur3", EnvConfig::for_task("e2"));
+    assert_eq!(
+        (thesis.collision(), thesis.collision_penalty()),
+        (Truncate, 0.0)
+    );
+    let mut task = thesis.task().clone();
+    task.collision = Some(Terminate);
+    task.collision_penalty = Some(0.75);
+    let with = |t: &armgym_env::Task, cfg: EnvConfig| {
+        let s = EnvSpec::new(
+            thesis.robot().clone(),
+            thesis.model().clone(),
+            t.clone(),
+            cfg,
+        );
+        s.map(Arc::new)
+    };
+    let rule = |s: &EnvSpec| (s.collision(), s.collision_penalty());
+    let e2 = || EnvConfig::for_task("e2");
+    let by_task = with(&task, e2()).unwrap();
+    assert_eq!(rule(&by_task), (Terminate, 0.75));
+    let cases = [
+        (Some(Truncate), None, (Truncate, 0.75)),
+        (None, Some(0.0), (Terminate, 0.0)),
+        (Some(Truncate), Some(0.0), (Truncate, 0.0)),
+    ];
+    for (collision, collision_penalty, want) in cases {
+        let cfg = EnvConfig {
+            collision,
+            collision_penalty,
+            ..e2()
+        };
+        assert_eq!(
+            rule(&with(&task, cfg).unwrap()),
+            want,
+            "{collision:?} {collision_penalty:?}"
+        );
+    }
+    // The same episode into the sphere as with the keys given.
+    let by_keys = spec(
+        "ur3",
+        EnvConfig {
+            collision: Some(Terminate),
+            collision_penalty: Some(0.75),
+            ..e2()
+        },
+    );
+    let goal = [0.325, -0.10, 0.10];
+    let episode = |s: &Arc<EnvSpec>| {
+        let mut env = Env::new(s.clone(), 0, 0);
+        let mut obs = env.reset_with_target(goal);
+        let mut steps = Vec::new();
+        while steps.len() < 10 {
+            let st = env.step(proportional(s, &obs));
+            obs = st.obs;
+            let end = st.truncated || st.terminated;
+            steps.push((
+                st.obs,
+                st.reward,
+                st.terminated,
+                st.truncated,
+                st.info.truncation,
+            ));
+            if end {
+                break;
+            }
+        }
+        steps
+    };
+    let ours = episode(&by_task);
+    assert_eq!(ours, episode(&by_keys));
+    let last = ours.last().unwrap();
+    assert_eq!(
+        (last.2, last.3, last.4),
+        (true, false, Some(EndReason::Obstacle))
+    );
+    // A task built in code with a bad penalty is refused, naming the task's key.
+    task.collision_penalty = Some(f64::NAN);
+    let e = with(&task, e2()).unwrap_err().to_string();
+    assert!(
+        e.contains("tasks.e2.collision_penalty") && e.contains(">= 0"),
+        "{e}"
+    );
+}
+
 /// `collision = "terminate"` makes the same colliding steps terminal failures: the same
 /// motion and observation, `terminated` and not `truncated`, the reason still named, and the
 /// reward lower by exactly `collision_penalty`; the steps that do not collide are untouched.
 #[test]
 fn a_collision_can_terminate_with_a_penalty() {
     let penalised = |task: &str| EnvConfig {
-        collision: CollisionEnd::Terminate,
-        collision_penalty: 0.75,
+        collision: Some(CollisionEnd::Terminate),
+        collision_penalty: Some(0.75),
         ..EnvConfig::for_task(task)
     };
     // The obstacle: E2 as shipped, driven straight down through its sphere.

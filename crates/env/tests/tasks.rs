@@ -224,6 +224,33 @@ fn task_errors_name_the_file_and_key() {
             &["robots/bad.toml", "tasks.e2.obstacle", "not both"],
         ),
         (
+            text.replace(
+                "[tasks.e2]\nhome = \"e2\"",
+                "[tasks.e2]\nhome = \"e2\"\ncollision_penalty = -1.0",
+            ),
+            "e2",
+            &[
+                "robots/bad.toml",
+                "tasks.e2.collision_penalty",
+                ">= 0",
+                "-1",
+            ],
+        ),
+        (
+            text.replace(
+                "[tasks.e2]\nhome = \"e2\"",
+                "[tasks.e2]\nhome = \"e2\"\ncollision = \"bounce\"",
+            ),
+            "e2",
+            &[
+                "robots/bad.toml",
+                "tasks.e2",
+                "bounce",
+                "truncate",
+                "terminate",
+            ],
+        ),
+        (
             text.replace("radius = 0.015 }", "radius = -0.015 }"),
             "e2",
             &["robots/bad.toml", "tasks.e2.obstacle.radius", ">= 0"],

@@ -200,7 +200,7 @@ fn reach_compute_terminated_is_the_step_rule() {
     // stored flags are kept.
     let robot = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/ur3.toml");
     let config = armgym_env::EnvConfig {
-        collision: armgym_env::CollisionEnd::Terminate,
+        collision: Some(armgym_env::CollisionEnd::Terminate),
         ..armgym_env::EnvConfig::for_task("e1")
     };
     let spec = armgym_env::EnvSpec::load(&robot, config).expect("UR3 loads");

@@ -42,8 +42,6 @@ fn assert_written_out(r: &Resolved, path: &Path) {
         "normalize_observations",
         "sphere_mode",
         "obstacle_margin",
-        "collision",
-        "collision_penalty",
     ] {
         assert!(env.contains_key(key), "{name}: environment.{key}");
     }
@@ -144,27 +142,40 @@ fn the_utd2_experiments_differ_from_the_published_ones_only_in_the_update_schedu
     assert_eq!(n, 2);
 }
 
-/// `ur3_e2_derived_ddpg.toml` is the published E2 DDPG experiment on the derived task with a
-/// collision a terminal, penalised failure, and nothing else changed.
+/// `ur3_e2_derived_ddpg.toml` is the published E2 DDPG experiment on the derived task, and
+/// nothing else changed: the derived task brings its own collision rule (a terminal failure
+/// that costs 1.0), which the thesis's E2 task does not have, and an experiment's own keys
+/// override it.
 #[test]
-fn the_derived_e2_experiment_differs_from_the_published_one_only_in_task_and_collision() {
+fn the_derived_e2_experiment_differs_from_the_published_one_only_in_the_task() {
     let derived = load("ur3_e2_derived_ddpg.toml", &[]);
     let published = load("ur3_e2_ddpg.toml", &[]);
     assert_ne!(derived.document, published.document);
     let set = load(
         "ur3_e2_ddpg.toml",
-        &[
-            "environment.task=\"e2_derived\"".to_string(),
-            "environment.collision=\"terminate\"".to_string(),
-            "environment.collision_penalty=1.0".to_string(),
-        ],
+        &["environment.task=\"e2_derived\"".to_string()],
     );
     assert_eq!(derived.document, set.document);
     assert_eq!(derived.run, set.run);
-    assert_eq!(
-        derived.experiment.environment.collision,
-        armgym_env::CollisionEnd::Terminate
+    let rule = |r: &Resolved| {
+        let s = run::env_spec(r).unwrap();
+        (s.collision(), s.collision_penalty())
+    };
+    use armgym_env::CollisionEnd::{Terminate, Truncate};
+    assert_eq!(rule(&derived), (Terminate, 1.0));
+    assert_eq!(rule(&published), (Truncate, 0.0));
+    let thesis_rule = load(
+        "ur3_e2_derived_ddpg.toml",
+        &[
+            "environment.collision=\"truncate\"".to_string(),
+            "environment.collision_penalty=0.0".to_string(),
+        ],
     );
+    assert_eq!(rule(&thesis_rule), (Truncate, 0.0));
+    // Written out, the overrides stay in `config.toml`, so the run rebuilds the same rule.
+    let env = thesis_rule.document["environment"].as_table().unwrap();
+    assert_eq!(env["collision"].as_str(), Some("truncate"));
+    assert_eq!(env["collision_penalty"].as_float(), Some(0.0));
 }
 
 fn small(seed: u64) -> Vec<String> {

@@ -117,7 +117,7 @@ mod tests {
         let goal = Vector3::new(0.325, -0.10, 0.10);
         for collision in [CollisionEnd::Truncate, CollisionEnd::Terminate] {
             let config = EnvConfig {
-                collision,
+                collision: Some(collision),
                 ..EnvConfig::for_task("e2")
             };
             let spec = Arc::new(EnvSpec::load(&robot, config).expect("UR3 loads"));

@@ -29,7 +29,7 @@ pub mod output;
 pub mod search_box;
 pub mod target_box;
 
-use crate::{EnvConfig, EnvError, Task};
+use crate::{CollisionEnd, EnvConfig, EnvError, Task};
 use armgym_collision::{Aabb, CollisionModel};
 use armgym_kinematics::{sample_workspace, Robot};
 use nalgebra::Vector3;
@@ -391,6 +391,8 @@ pub fn derive_tasks(
             };
         let mut task = o.task;
         task.home_name = DERIVED_HOME.to_string();
+        task.collision = Some(E2_COLLISION);
+        task.collision_penalty = Some(E2_COLLISION_PENALTY);
         Some(DerivedTask {
             summary: TaskSummary {
                 name: "e2".into(),
@@ -413,6 +415,16 @@ pub fn derive_tasks(
     };
     Ok(finish(e2, None))
 }
+
+/// The collision rule of a derived E2 task. Its sphere blocks a share of the straight paths,
+/// and under the thesis's truncation the agents' targets bootstrap through the sphere, so a
+/// policy goes straight (UR3's derived E2 at 100 000 steps: 0.75, the straight line's 0.75); a
+/// terminal collision teaches it to go round (`results/derived-e2-collision/`).
+pub const E2_COLLISION: CollisionEnd = CollisionEnd::Terminate;
+
+/// The penalty of a collision on a derived E2 task: 0.3 collapsed into crashing at once, 3.0
+/// into episodes that stall, 1.0 went round (UR3, `results/derived-e2-collision/`).
+pub const E2_COLLISION_PENALTY: f64 = 1.0;
 
 fn check_options(file: &Path, o: &DeriveOptions) -> Result<(), DeriveError> {
     let bad = |key: &'static str, expected: &str| {

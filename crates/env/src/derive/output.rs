@@ -7,6 +7,7 @@
 //! ([`canonical_box`]), so reading the text back gives exactly the derived task.
 
 use super::{Derivation, DerivedTask, DERIVED_HOME};
+use crate::Task;
 use armgym_collision::{Aabb, Obstacle};
 use nalgebra::Vector3;
 use std::fmt::Write;
@@ -141,6 +142,7 @@ pub fn robot_toml(d: &Derivation, command: &str) -> String {
         if let Some(o) = &task.obstacle {
             let _ = writeln!(out, "obstacle = {}", obstacle(o));
         }
+        out.push_str(&collision_rule(task));
         let _ = writeln!(
             out,
             "source = {}\n",
@@ -150,9 +152,21 @@ pub fn robot_toml(d: &Derivation, command: &str) -> String {
     out
 }
 
+/// A task's `collision` and `collision_penalty` lines (empty when it has neither).
+fn collision_rule(task: &Task) -> String {
+    let mut out = String::new();
+    if let Some(c) = task.collision {
+        let _ = writeln!(out, "collision = \"{}\"", c.name());
+    }
+    if let Some(p) = task.collision_penalty {
+        let _ = writeln!(out, "collision_penalty = {}", toml::Value::Float(p));
+    }
+    out
+}
+
 /// The inline `[task]` table of an experiment for task `name` of a derivation (`None` when it
-/// was not derived): the home's joint values, the boxes, the obstacle, the derived pair list
-/// (when the robot file has none) and the provenance.
+/// was not derived): the home's joint values, the boxes, the obstacle and its collision rule,
+/// the derived pair list (when the robot file has none) and the provenance.
 pub fn inline_task(d: &Derivation, name: &str, command: &str) -> Option<toml::Table> {
     let t = d.tasks().find(|t| t.task.name == name)?;
     let text = {
@@ -166,6 +180,7 @@ pub fn inline_task(d: &Derivation, name: &str, command: &str) -> Option<toml::Ta
         if let Some(o) = &task.obstacle {
             let _ = writeln!(s, "obstacle = {}", obstacle(o));
         }
+        s.push_str(&collision_rule(task));
         if let Some(p) = &d.pairs {
             let _ = writeln!(s, "pairs = {}", pairs(&p.pairs));
         }

@@ -126,7 +126,8 @@ impl GoalVecEnv for ReachVecEnv {
         // distance strictly below the success distance. With `collision = "terminate"` a
         // collision terminates too, which the goals cannot tell: the stored flags are kept.
         let cfg = self.spec.config();
-        if !cfg.terminate_on_success || cfg.collision == armgym_env::CollisionEnd::Terminate {
+        if !cfg.terminate_on_success || self.spec.collision() == armgym_env::CollisionEnd::Terminate
+        {
             return false;
         }
         for ((a, d), t) in achieved
