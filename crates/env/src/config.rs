@@ -27,6 +27,12 @@
 //!                               # rule (derived E2 tasks: "terminate"), else "truncate"
 //! collision_penalty = 0.0       # subtracted from the reward of a colliding step; default:
 //!                               # the task's, else 0
+//! failure = "truncate"          # a step whose IK is refused (joint limit, singular, not
+//!                               # converged, numerical) or that would leave the Search box:
+//!                               # "truncate" (thesis) | "terminate"; default: the task's, else
+//!                               # "truncate"
+//! failure_penalty = 0.0         # subtracted from the reward of such a step; default: the
+//!                               # task's, else 0
 //! [environment.ik]
 //! preset = "thesis"             # "thesis": 5 waypoints, E < 1e-30 | "fast": 1 waypoint, E < 1e-20
 //! # any of these override the preset:
@@ -97,7 +103,9 @@ pub enum VelocityObservation {
     Mean,
 }
 
-/// What a step that collides (with the obstacle or the robot itself) does to the episode.
+/// What a step that fails does to the episode: one that collides (with the obstacle or the
+/// robot itself; [`EnvConfig::collision`]), or one whose IK step is refused or that would leave
+/// the Search box ([`EnvConfig::failure`]). Reaching the time limit always truncates.
 ///
 /// The thesis's code truncates: the episode stops and the agents' targets bootstrap through
 /// the colliding state as if the episode went on from there, so with the reward of Eq. 5.4
@@ -106,30 +114,33 @@ pub enum VelocityObservation {
 /// teaches an agent to go round. Its hand-made E2 spheres lie off the straight paths, so this
 /// never showed there; on a task whose sphere blocks the straight path (the derived E2 tasks)
 /// it does. `Terminate` with a [`EnvConfig::collision_penalty`] makes a collision a terminal
-/// failure that costs more than a detour.
+/// failure that costs more than a detour. The same holds for the other failures: the arm stays
+/// where it was, and the target `r + γ Q'(s, μ'(s))` values driving into a joint limit or out of
+/// the box at what staying costs, which is how a saturated actor can settle there.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
-pub enum CollisionEnd {
+pub enum EndRule {
     /// The episode is truncated (the thesis): `truncated`, the reason in `info.truncation`.
     #[default]
     Truncate,
     /// The episode is terminated: `terminated`, not `truncated`, the reason still in
-    /// `info.truncation` (so [`crate::StepInfo::end_reason`] names the collision).
+    /// `info.truncation` (so [`crate::StepInfo::end_reason`] names the failure).
     Terminate,
 }
 
-impl CollisionEnd {
+impl EndRule {
     /// `"truncate"` or `"terminate"`.
     pub fn name(&self) -> &'static str {
         match self {
-            CollisionEnd::Truncate => "truncate",
-            CollisionEnd::Terminate => "terminate",
+            EndRule::Truncate => "truncate",
+            EndRule::Terminate => "terminate",
         }
     }
 }
 
-/// What a `collision_penalty` key must be, for messages: `got` is the value found.
-pub(crate) fn collision_penalty_expected(got: f64) -> String {
+/// What a `collision_penalty` or `failure_penalty` key must be, for messages: `got` is the
+/// value found.
+pub(crate) fn penalty_expected(got: f64) -> String {
     format!("a finite penalty >= 0 (subtracted from the reward), got {got}")
 }
 
@@ -292,7 +303,7 @@ pub struct EnvConfig {
     /// ([`crate::Task::collision`]), else truncation, as the thesis. Resolved in
     /// [`crate::EnvSpec::collision`].
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub collision: Option<CollisionEnd>,
+    pub collision: Option<EndRule>,
     /// Subtracted from the reward of a step that collides with the obstacle or the robot
     /// itself; `None`: the task's ([`crate::Task::collision_penalty`]), else 0, as the thesis.
     /// Hindsight relabelling recomputes rewards from the goals alone
@@ -300,6 +311,15 @@ pub struct EnvConfig {
     /// penalty (its `terminated` flag is kept as stored).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub collision_penalty: Option<f64>,
+    /// What a step whose IK is refused (joint limit, singular, not converged, numerical) or
+    /// that would leave the Search box does to the episode; `None`: the task's rule
+    /// ([`crate::Task::failure`]), else truncation, as the thesis. Resolved in
+    /// [`crate::EnvSpec::failure`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failure: Option<EndRule>,
+    /// Subtracted from the reward of such a step; `None`: the task's, else 0, as the thesis.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failure_penalty: Option<f64>,
 }
 
 impl Default for EnvConfig {
@@ -322,6 +342,8 @@ impl Default for EnvConfig {
             obstacle_margin: 0.002,
             collision: None,
             collision_penalty: None,
+            failure: None,
+            failure_penalty: None,
         }
     }
 }
@@ -329,7 +351,8 @@ impl Default for EnvConfig {
 impl EnvConfig {
     /// The same configuration with the IK settings written out ([`IkConfig::explicit`]):
     /// serialised, every key of the `[environment]` section is present but `reward`,
-    /// `collision` and `collision_penalty` when they follow the task.
+    /// `collision`, `collision_penalty`, `failure` and `failure_penalty` when they follow the
+    /// task.
     pub fn explicit(&self) -> EnvConfig {
         EnvConfig {
             ik: self.ik.explicit(),
@@ -415,7 +438,10 @@ impl EnvConfig {
             );
         }
         if let Some(p) = self.collision_penalty.filter(|&p| !non_negative(p)) {
-            return bad("collision_penalty", collision_penalty_expected(p));
+            return bad("collision_penalty", penalty_expected(p));
+        }
+        if let Some(p) = self.failure_penalty.filter(|&p| !non_negative(p)) {
+            return bad("failure_penalty", penalty_expected(p));
         }
         if !positive(self.step_duration) {
             return bad(

@@ -1,7 +1,7 @@
 //! One environment: its state, the step and the reset (THESIS_CODE.md §1.3–§1.5), and
 //! [`Env`], a single copy with an explicit reset (no autoreset) for debugging and rollouts.
 
-use crate::config::{CollisionEnd, VelocityObservation};
+use crate::config::{EndRule, VelocityObservation};
 use crate::spec::EnvSpec;
 use crate::{EnvError, ACTION_LEN, OBS_LEN};
 use armgym_collision::{
@@ -87,8 +87,8 @@ pub struct StepInfo {
     /// Distance to the target strictly below the success distance (the thesis's
     /// `info['is_success']`), also when success does not terminate.
     pub is_success: bool,
-    /// Why the step truncated the episode, or the collision that terminated it (with
-    /// `collision = "terminate"`); `None` when neither. Never [`EndReason::Success`]. A step
+    /// Why the step truncated the episode, or the failure that terminated it (with
+    /// `collision` or `failure` = `"terminate"`); `None` when neither. Never [`EndReason::Success`]. A step
     /// can be both terminated and truncated (an IK step that failed but still ended within the
     /// success distance), as in the thesis's code.
     pub truncation: Option<EndReason>,
@@ -107,7 +107,7 @@ pub struct StepInfo {
 impl StepInfo {
     /// How the episode ended at this step, if it did: [`EndReason::Success`] when the step
     /// terminated it within the success distance, else the failure or truncation reason (a
-    /// collision that terminates, with `collision = "terminate"`, names the collision).
+    /// failure that terminates, with `collision` or `failure` = `"terminate"`, names itself).
     pub fn end_reason(&self, terminated: bool) -> Option<EndReason> {
         if terminated && (self.is_success || self.truncation.is_none()) {
             Some(EndReason::Success)
@@ -261,17 +261,12 @@ impl EnvState {
         }
         self.steps += 1;
         let distance = (self.p - self.goal).norm();
-        let collided = matches!(
-            truncation,
-            Some(EndReason::Obstacle | EndReason::SelfCollision)
-        );
-        let mut reward = spec.reward(&self.p, &self.goal);
-        if collided {
-            reward -= spec.collision_penalty();
-        }
+        // A failure (collision, refused IK step, leaving the box) ends the episode by its rule.
+        let (rule, penalty) = truncation.map_or((EndRule::Truncate, 0.0), |r| spec.end_rule(r));
+        let reward = spec.reward(&self.p, &self.goal) - penalty;
         let is_success = distance < cfg.success_distance;
-        let collision_terminates = collided && spec.collision() == CollisionEnd::Terminate;
-        let terminated = (cfg.terminate_on_success && is_success) || collision_terminates;
+        let failure_terminates = rule == EndRule::Terminate;
+        let terminated = (cfg.terminate_on_success && is_success) || failure_terminates;
         if truncation.is_none() && self.steps >= cfg.max_steps {
             truncation = Some(EndReason::TimeLimit);
         }
@@ -279,7 +274,7 @@ impl EnvState {
         Outcome {
             reward,
             terminated,
-            truncated: truncation.is_some() && !collision_terminates,
+            truncated: truncation.is_some() && !failure_terminates,
             info: StepInfo {
                 is_success,
                 truncation,

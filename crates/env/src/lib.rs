@@ -66,7 +66,7 @@ pub mod task;
 mod vec_env;
 
 pub use config::{
-    CollisionEnd, EnvConfig, IkConfig, IkPreset, JointProfile, RewardKind, VelocityObservation,
+    EndRule, EnvConfig, IkConfig, IkPreset, JointProfile, RewardKind, VelocityObservation,
 };
 pub use env::{env_rng, EndReason, Env, EnvRng, Step, StepInfo};
 pub use error::EnvError;

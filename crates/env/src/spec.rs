@@ -3,11 +3,9 @@
 //! options, the swept sample times, the observation scaling). Shared by every copy of the
 //! environment (`Arc<EnvSpec>`).
 
-use crate::config::{
-    collision_penalty_expected, CollisionEnd, EnvConfig, JointProfile, RewardKind,
-};
+use crate::config::{penalty_expected, EndRule, EnvConfig, JointProfile, RewardKind};
 use crate::task::{load_robot_with_tasks, Task};
-use crate::{EnvError, OBS_LEN};
+use crate::{EndReason, EnvError, OBS_LEN};
 use armgym_collision::{CollisionModel, InformedIkOptions, Obstacles};
 use armgym_kinematics::{fk, Robot};
 use armgym_trajectory::{Lspb, Profile, Quintic};
@@ -24,8 +22,10 @@ pub struct EnvSpec {
     task: Task,
     config: EnvConfig,
     reward: RewardKind,
-    collision: CollisionEnd,
+    collision: EndRule,
     collision_penalty: f64,
+    failure: EndRule,
+    failure_penalty: f64,
     ik: InformedIkOptions,
     home_rotation: Rotation3<f64>,
     home_position: Vector3<f64>,
@@ -45,7 +45,7 @@ impl EnvSpec {
     /// # Errors
     /// As [`EnvConfig::validate`] (file `<config>`); [`EnvError::Invalid`] for reward `e2` on a
     /// task without an obstacle, a home configuration of the wrong length, or a task's
-    /// collision penalty that is negative or not finite.
+    /// collision or failure penalty that is negative or not finite.
     pub fn new(
         robot: Robot,
         model: CollisionModel,
@@ -76,19 +76,31 @@ impl EnvSpec {
             (None, Some(_)) => RewardKind::E2,
             (None, None) => RewardKind::E1,
         };
-        // Each key of the collision rule: the experiment's, else the task's, else the thesis's.
+        // Each key of the end rules: the experiment's, else the task's, else the thesis's.
         let collision = config.collision.or(task.collision).unwrap_or_default();
-        let collision_penalty = config
-            .collision_penalty
-            .or(task.collision_penalty)
-            .unwrap_or(0.0);
-        if !(collision_penalty.is_finite() && collision_penalty >= 0.0) {
-            return Err(EnvError::Invalid {
-                file: file.into(),
-                key: format!("tasks.{}.collision_penalty", task.name),
-                expected: collision_penalty_expected(collision_penalty),
-            });
-        }
+        let failure = config.failure.or(task.failure).unwrap_or_default();
+        let penalty = |k: &str, c: Option<f64>, t: Option<f64>| {
+            let p = c.or(t).unwrap_or(0.0);
+            if p.is_finite() && p >= 0.0 {
+                Ok(p)
+            } else {
+                Err(EnvError::Invalid {
+                    file: file.into(),
+                    key: format!("tasks.{}.{k}", task.name),
+                    expected: penalty_expected(p),
+                })
+            }
+        };
+        let collision_penalty = penalty(
+            "collision_penalty",
+            config.collision_penalty,
+            task.collision_penalty,
+        )?;
+        let failure_penalty = penalty(
+            "failure_penalty",
+            config.failure_penalty,
+            task.failure_penalty,
+        )?;
         let home = fk(&robot, &task.home)?;
         let obstacles = Obstacles {
             items: task.obstacle.into_iter().collect(),
@@ -120,6 +132,8 @@ impl EnvSpec {
             reward,
             collision,
             collision_penalty,
+            failure,
+            failure_penalty,
             sweep,
             pos_offset,
             pos_scale,
@@ -178,14 +192,42 @@ impl EnvSpec {
         self.reward
     }
     /// The collision rule in force: `environment.collision`, else the task's, else
-    /// [`CollisionEnd::Truncate`] (the thesis).
-    pub fn collision(&self) -> CollisionEnd {
+    /// [`EndRule::Truncate`] (the thesis).
+    pub fn collision(&self) -> EndRule {
         self.collision
     }
     /// The penalty of a colliding step in force: `environment.collision_penalty`, else the
     /// task's, else 0 (the thesis).
     pub fn collision_penalty(&self) -> f64 {
         self.collision_penalty
+    }
+    /// The rule in force for a refused IK step or one that would leave the Search box:
+    /// `environment.failure`, else the task's, else [`EndRule::Truncate`] (the thesis).
+    pub fn failure(&self) -> EndRule {
+        self.failure
+    }
+    /// The penalty of such a step in force: `environment.failure_penalty`, else the task's,
+    /// else 0 (the thesis).
+    pub fn failure_penalty(&self) -> f64 {
+        self.failure_penalty
+    }
+    /// The rule and the penalty for a step that ended for `reason`: the collision rule for
+    /// [`EndReason::Obstacle`] and [`EndReason::SelfCollision`], the failure rule for a refused
+    /// IK step or leaving the Search box, and truncation without penalty for the time limit
+    /// (and success, which is no failure).
+    #[inline]
+    pub fn end_rule(&self, reason: EndReason) -> (EndRule, f64) {
+        match reason {
+            EndReason::Obstacle | EndReason::SelfCollision => {
+                (self.collision, self.collision_penalty)
+            }
+            EndReason::OutsideSearch
+            | EndReason::NotConverged
+            | EndReason::JointLimit
+            | EndReason::Numerical
+            | EndReason::Singular => (self.failure, self.failure_penalty),
+            EndReason::TimeLimit | EndReason::Success => (EndRule::Truncate, 0.0),
+        }
     }
     /// The solver options of a step.
     pub fn ik_options(&self) -> &InformedIkOptions {

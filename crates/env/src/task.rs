@@ -9,11 +9,13 @@
 //! obstacle = { center = [0.325, -0.1, 0.2], radius = 0.015 }   # optional; or size = [..]
 //! collision = "terminate"      # optional: the task's collision rule, "truncate" | "terminate"
 //! collision_penalty = 1.0      # optional: subtracted from a colliding step's reward (>= 0)
+//! failure = "terminate"        # optional: the rule for refused IK steps and leaving the box
+//! failure_penalty = 1.0        # optional: subtracted from such a step's reward (>= 0)
 //! source = "where the numbers come from"                       # optional
 //! ```
 //!
-//! `collision` and `collision_penalty` are what an experiment's `[environment]` keys of the
-//! same names default to on this task (an experiment's own value wins). The thesis's tasks
+//! `collision`, `collision_penalty`, `failure` and `failure_penalty` are what an experiment's
+//! `[environment]` keys of the same names default to on this task (an experiment's own value wins). The thesis's tasks
 //! have none (its rule: truncate, no penalty); `armgym task derive` writes `"terminate"` and
 //! 1.0 into the E2 tasks it derives, whose spheres block straight paths, because under
 //! truncation the agents' targets bootstrap through the sphere and nothing teaches them to go
@@ -24,8 +26,8 @@
 //! and the home's end-effector position inside the Search box, so that every episode starts
 //! in a legal state and every target can be reached without leaving it.
 
-use crate::config::collision_penalty_expected;
-use crate::{CollisionEnd, EnvError};
+use crate::config::penalty_expected;
+use crate::{EndRule, EnvError};
 use armgym_collision::{Aabb, CollisionModel, Obstacle};
 use armgym_kinematics::{fk, JointVector, Robot, RobotDocument};
 use nalgebra::Vector3;
@@ -56,10 +58,16 @@ pub struct Task {
     pub obstacle: Option<Obstacle>,
     /// The task's collision rule, the default of [`crate::EnvConfig::collision`] (`None`:
     /// truncate, as the thesis).
-    pub collision: Option<CollisionEnd>,
+    pub collision: Option<EndRule>,
     /// The task's collision penalty, the default of [`crate::EnvConfig::collision_penalty`]
     /// (`None`: 0, as the thesis). Finite and `>= 0`.
     pub collision_penalty: Option<f64>,
+    /// The task's rule for refused IK steps and leaving the Search box, the default of
+    /// [`crate::EnvConfig::failure`] (`None`: truncate, as the thesis).
+    pub failure: Option<EndRule>,
+    /// The task's penalty of such a step, the default of [`crate::EnvConfig::failure_penalty`]
+    /// (`None`: 0). Finite and `>= 0`.
+    pub failure_penalty: Option<f64>,
 }
 
 /// The part of a robot file this crate reads (other keys are ignored here and checked by
@@ -76,8 +84,10 @@ struct TaskSpec {
     search: BoxSpec,
     target: BoxSpec,
     obstacle: Option<ObstacleSpec>,
-    collision: Option<CollisionEnd>,
+    collision: Option<EndRule>,
     collision_penalty: Option<f64>,
+    failure: Option<EndRule>,
+    failure_penalty: Option<f64>,
     #[allow(dead_code)]
     source: Option<String>,
 }
@@ -130,6 +140,8 @@ impl Task {
             obstacle,
             collision: None,
             collision_penalty: None,
+            failure: None,
+            failure_penalty: None,
         };
         task.validate(robot, file, &format!("tasks.{name}"))?;
         Ok(task)
@@ -317,6 +329,8 @@ fn task_of_spec(robot: &Robot, file: &Path, name: &str, spec: TaskSpec) -> Resul
         obstacle: spec.obstacle,
         collision: spec.collision,
         collision_penalty: spec.collision_penalty,
+        failure: spec.failure,
+        failure_penalty: spec.failure_penalty,
     };
     build_task(
         robot,
@@ -333,8 +347,10 @@ struct TaskParts {
     search: BoxSpec,
     target: BoxSpec,
     obstacle: Option<ObstacleSpec>,
-    collision: Option<CollisionEnd>,
+    collision: Option<EndRule>,
     collision_penalty: Option<f64>,
+    failure: Option<EndRule>,
+    failure_penalty: Option<f64>,
 }
 
 /// A task from its parts; `prefix` names its table in messages (`tasks.e1`, `task`).
@@ -418,15 +434,13 @@ fn build_task(
             }
         }
     };
-    if let Some(p) = spec
-        .collision_penalty
-        .filter(|p| !(p.is_finite() && *p >= 0.0))
-    {
-        return Err(invalid(
-            file,
-            key("collision_penalty"),
-            collision_penalty_expected(p),
-        ));
+    for (k, value) in [
+        ("collision_penalty", spec.collision_penalty),
+        ("failure_penalty", spec.failure_penalty),
+    ] {
+        if let Some(p) = value.filter(|p| !(p.is_finite() && *p >= 0.0)) {
+            return Err(invalid(file, key(k), penalty_expected(p)));
+        }
     }
     let task = Task {
         name: name.to_string(),
@@ -437,6 +451,8 @@ fn build_task(
         obstacle,
         collision: spec.collision,
         collision_penalty: spec.collision_penalty,
+        failure: spec.failure,
+        failure_penalty: spec.failure_penalty,
     };
     task.validate(robot, file, prefix)?;
     Ok(task)
@@ -520,8 +536,10 @@ struct InlineSpec {
     search: BoxSpec,
     target: BoxSpec,
     obstacle: Option<ObstacleSpec>,
-    collision: Option<CollisionEnd>,
+    collision: Option<EndRule>,
     collision_penalty: Option<f64>,
+    failure: Option<EndRule>,
+    failure_penalty: Option<f64>,
     pairs: Option<Vec<[i64; 2]>>,
     #[allow(dead_code)]
     source: Option<String>,
@@ -572,6 +590,8 @@ impl InlineTask {
             obstacle: spec.obstacle,
             collision: spec.collision,
             collision_penalty: spec.collision_penalty,
+            failure: spec.failure,
+            failure_penalty: spec.failure_penalty,
         };
         let task = build_task(robot, file, prefix, &spec.name, String::new(), home, parts)?;
         let pairs = spec.pairs.map(|list| {

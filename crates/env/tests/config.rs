@@ -31,6 +31,8 @@ fn defaults_are_the_thesis_code() {
     // The collision rule follows the task unless given (EnvSpec resolves it).
     assert_eq!(c.collision, None);
     assert_eq!(c.collision_penalty, None);
+    assert_eq!(c.failure, None);
+    assert_eq!(c.failure_penalty, None);
     let o = c.ik.options();
     assert_eq!(o.ik.method, armgym_kinematics::IkMethod::LevenbergMarquardt);
     assert_eq!(o.ik.waypoints, 5);
@@ -97,6 +99,14 @@ fn toml_keys_override_and_unknown_keys_are_errors() {
         (
             "collision_penalty = -1.0",
             &["x.toml", "collision_penalty", ">= 0"],
+        ),
+        (
+            "failure_penalty = inf",
+            &["x.toml", "failure_penalty", ">= 0"],
+        ),
+        (
+            "failure = \"ignore\"",
+            &["x.toml", "ignore", "truncate", "terminate"],
         ),
         (
             "collision = \"stop\"",

@@ -9,7 +9,7 @@ use armgym_collision::{check_configuration, CollisionScratch, Obstacles};
 use armgym_env::derive::{derive_tasks, output, Derivation, DeriveError, DeriveOptions};
 use armgym_env::policy::proportional;
 use armgym_env::{
-    load_robot_with_tasks, CollisionEnd, EndReason, Env, EnvConfig, EnvSpec, InlineTask, Task,
+    load_robot_with_tasks, EndReason, EndRule, Env, EnvConfig, EnvSpec, InlineTask, Task,
 };
 use armgym_kinematics::{jacobian, parse_robot, singularity};
 use common::robot_file;
@@ -141,7 +141,7 @@ fn derived_e2_sphere_blocks_a_share_and_detours_exist() {
         // It carries the collision rule under which going round is learnable.
         assert_eq!(
             (spec.collision(), spec.collision_penalty()),
-            (CollisionEnd::Terminate, 1.0),
+            (EndRule::Terminate, 1.0),
             "{name}"
         );
         let mut scratch = CollisionScratch::default();

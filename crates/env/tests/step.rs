@@ -7,8 +7,8 @@ mod common;
 use armgym_collision::Obstacle;
 use armgym_env::policy::{proportional, random_actions};
 use armgym_env::{
-    CollisionEnd, EndReason, Env, EnvConfig, EnvSpec, JointProfile, RewardKind,
-    VelocityObservation, OBS_LEN,
+    EndReason, EndRule, Env, EnvConfig, EnvSpec, JointProfile, RewardKind, VelocityObservation,
+    OBS_LEN,
 };
 use armgym_kinematics::fk;
 use common::{custom, spec};
@@ -293,7 +293,7 @@ fn the_obstacle_truncates() {
 /// Stepping under a task's rule is stepping under the same rule given as keys.
 #[test]
 fn a_task_s_collision_rule_applies_unless_the_experiment_sets_its_own() {
-    use CollisionEnd::{Terminate, Truncate};
+    use EndRule::{Terminate, Truncate};
     let thesis = spec("ur3", EnvConfig::for_task("e2"));
     assert_eq!(
         (thesis.collision(), thesis.collision_penalty()),
@@ -385,7 +385,7 @@ fn a_task_s_collision_rule_applies_unless_the_experiment_sets_its_own() {
 #[test]
 fn a_collision_can_terminate_with_a_penalty() {
     let penalised = |task: &str| EnvConfig {
-        collision: Some(CollisionEnd::Terminate),
+        collision: Some(EndRule::Terminate),
         collision_penalty: Some(0.75),
         ..EnvConfig::for_task(task)
     };
@@ -449,6 +449,109 @@ fn a_collision_can_terminate_with_a_penalty() {
     assert_eq!(st.info.truncation, Some(EndReason::OutsideSearch));
     assert!(st.truncated && !st.terminated);
     assert_eq!(st.reward, -(st.info.distance as f32));
+}
+
+/// `failure = "terminate"` does to a refused IK step and to leaving the Search box what
+/// `collision = "terminate"` does to a collision: the same observation, `terminated` and not
+/// `truncated`, the reason still named, the reward lower by exactly `failure_penalty`; a
+/// collision keeps its own rule.
+#[test]
+fn a_refused_step_or_leaving_the_box_can_terminate_with_a_penalty() {
+    let failing = |task: &str| EnvConfig {
+        failure: Some(EndRule::Terminate),
+        failure_penalty: Some(0.5),
+        ..EnvConfig::for_task(task)
+    };
+    // A constructed task's targets sit at its home; a far one keeps success out of the way.
+    let scara = |home: [f64; 4], cfg: EnvConfig| {
+        let mut env = Env::new(custom("epson_ls3", &home, 1.0, None, cfg), 0, 0);
+        env.reset_with_target([0.0, 0.3, 0.0]);
+        env
+    };
+    type Case = (EndReason, Box<dyn Fn(EnvConfig) -> armgym_env::Step>);
+    let cases: Vec<Case> = vec![
+        (
+            EndReason::OutsideSearch,
+            Box::new(|cfg| {
+                let mut env = Env::new(spec("ur3", cfg), 0, 0);
+                (0..20)
+                    .map(|_| env.step([0.0, 0.0, 1.0]))
+                    .find(|st| st.truncated || st.terminated)
+                    .expect("the box is left within 20 steps")
+            }),
+        ),
+        (
+            EndReason::NotConverged,
+            Box::new(move |cfg| scara([0.5, 0.0, 0.05, 0.3], cfg).step([1.0, 0.0, 0.0])),
+        ),
+        (
+            EndReason::JointLimit,
+            Box::new(move |cfg| scara([0.5, 1.0, 0.0, 0.3], cfg).step([0.0, 0.0, 1.0])),
+        ),
+        (
+            EndReason::Singular,
+            Box::new(move |cfg| scara([0.5, 0.0, 0.05, 0.3], cfg).step([0.0, 0.0, -1.0])),
+        ),
+        (
+            EndReason::Numerical,
+            Box::new(|cfg| Env::new(spec("ur3", cfg), 0, 0).step([f32::NAN, 0.0, 0.0])),
+        ),
+    ];
+    for (reason, step) in &cases {
+        let (a, b) = (step(EnvConfig::default()), step(failing("e1")));
+        assert_eq!(a.info.truncation, Some(*reason));
+        assert!(a.truncated && !a.terminated, "{reason:?}");
+        assert!(
+            b.terminated && !b.truncated && !b.info.is_success,
+            "{reason:?}"
+        );
+        assert_eq!(b.info.truncation, Some(*reason));
+        assert_eq!(b.info.end_reason(b.terminated), Some(*reason));
+        assert_eq!(a.obs, b.obs, "{reason:?}");
+        assert_eq!(b.reward, a.reward - 0.5, "{reason:?}");
+    }
+    // The obstacle keeps the collision rule (truncation, no penalty here).
+    let goal = [0.325, -0.10, 0.10];
+    let s = spec("ur3", failing("e2"));
+    let mut env = Env::new(s.clone(), 0, 0);
+    let mut obs = env.reset_with_target(goal);
+    let last = (0..10)
+        .map(|_| {
+            let st = env.step(proportional(&s, &obs));
+            obs = st.obs;
+            st
+        })
+        .find(|st| st.truncated || st.terminated)
+        .expect("the sphere is hit within 10 steps");
+    assert_eq!(last.info.truncation, Some(EndReason::Obstacle));
+    assert!(last.truncated && !last.terminated);
+    // Defaults and resolution of the failure keys, as for the collision keys.
+    assert_eq!(
+        (s.failure(), s.failure_penalty()),
+        (EndRule::Terminate, 0.5)
+    );
+    let thesis = spec("ur3", EnvConfig::for_task("e2"));
+    assert_eq!(
+        (thesis.failure(), thesis.failure_penalty()),
+        (EndRule::Truncate, 0.0)
+    );
+    let mut task = thesis.task().clone();
+    task.failure = Some(EndRule::Terminate);
+    task.failure_penalty = Some(2.0);
+    let by_task = EnvSpec::new(
+        thesis.robot().clone(),
+        thesis.model().clone(),
+        task,
+        EnvConfig {
+            failure_penalty: Some(0.25),
+            ..EnvConfig::for_task("e2")
+        },
+    )
+    .unwrap();
+    assert_eq!(
+        (by_task.failure(), by_task.failure_penalty()),
+        (EndRule::Terminate, 0.25)
+    );
 }
 
 #[test]

@@ -238,6 +238,19 @@ fn task_errors_name_the_file_and_key() {
         ),
         (
             text.replace(
+                "[tasks.e1]\nhome = \"e1\"",
+                "[tasks.e1]\nhome = \"e1\"\nfailure = \"terminate\"\nfailure_penalty = -0.5",
+            ),
+            "e1",
+            &[
+                "robots/bad.toml",
+                "tasks.e1.failure_penalty",
+                ">= 0",
+                "-0.5",
+            ],
+        ),
+        (
+            text.replace(
                 "[tasks.e2]\nhome = \"e2\"",
                 "[tasks.e2]\nhome = \"e2\"\ncollision = \"bounce\"",
             ),

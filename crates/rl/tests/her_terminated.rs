@@ -200,7 +200,15 @@ fn reach_compute_terminated_is_the_step_rule() {
     // stored flags are kept.
     let robot = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/ur3.toml");
     let config = armgym_env::EnvConfig {
-        collision: Some(armgym_env::CollisionEnd::Terminate),
+        collision: Some(armgym_env::EndRule::Terminate),
+        ..armgym_env::EnvConfig::for_task("e1")
+    };
+    let spec = armgym_env::EnvSpec::load(&robot, config).expect("UR3 loads");
+    let env = ReachVecEnv::new(Arc::new(spec), 1, 7);
+    assert!(!env.compute_terminated(&[0.3, 0.0, 0.1], &[0.3, 0.0, 0.1], &mut t));
+    // So does a refused IK step or leaving the box with `failure = "terminate"`.
+    let config = armgym_env::EnvConfig {
+        failure: Some(armgym_env::EndRule::Terminate),
         ..armgym_env::EnvConfig::for_task("e1")
     };
     let spec = armgym_env::EnvSpec::load(&robot, config).expect("UR3 loads");

@@ -161,7 +161,7 @@ fn the_derived_e2_experiment_differs_from_the_published_one_only_in_the_task() {
         let s = run::env_spec(r).unwrap();
         (s.collision(), s.collision_penalty())
     };
-    use armgym_env::CollisionEnd::{Terminate, Truncate};
+    use armgym_env::EndRule::{Terminate, Truncate};
     assert_eq!(rule(&derived), (Terminate, 1.0));
     assert_eq!(rule(&published), (Truncate, 0.0));
     let thesis_rule = load(

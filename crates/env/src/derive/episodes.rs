@@ -106,7 +106,7 @@ pub fn dominant_failure(outcomes: &[PathOutcome]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{CollisionEnd, EnvConfig};
+    use crate::{EndRule, EnvConfig};
     use std::path::Path;
 
     /// A straight path into UR3's E2 sphere fails by the obstacle whether the collision
@@ -115,7 +115,7 @@ mod tests {
     fn a_terminal_collision_is_no_success() {
         let robot = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/ur3.toml");
         let goal = Vector3::new(0.325, -0.10, 0.10);
-        for collision in [CollisionEnd::Truncate, CollisionEnd::Terminate] {
+        for collision in [EndRule::Truncate, EndRule::Terminate] {
             let config = EnvConfig {
                 collision: Some(collision),
                 ..EnvConfig::for_task("e2")

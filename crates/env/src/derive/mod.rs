@@ -29,7 +29,7 @@ pub mod output;
 pub mod search_box;
 pub mod target_box;
 
-use crate::{CollisionEnd, EnvConfig, EnvError, Task};
+use crate::{EndRule, EnvConfig, EnvError, Task};
 use armgym_collision::{Aabb, CollisionModel};
 use armgym_kinematics::{sample_workspace, Robot};
 use nalgebra::Vector3;
@@ -420,7 +420,7 @@ pub fn derive_tasks(
 /// and under the thesis's truncation the agents' targets bootstrap through the sphere, so a
 /// policy goes straight (UR3's derived E2 at 100 000 steps: 0.75, the straight line's 0.75); a
 /// terminal collision teaches it to go round (`results/derived-e2-collision/`).
-pub const E2_COLLISION: CollisionEnd = CollisionEnd::Terminate;
+pub const E2_COLLISION: EndRule = EndRule::Terminate;
 
 /// The penalty of a collision on a derived E2 task: 0.3 collapsed into crashing at once, 3.0
 /// into episodes that stall, 1.0 went round (UR3, `results/derived-e2-collision/`).

@@ -152,14 +152,20 @@ pub fn robot_toml(d: &Derivation, command: &str) -> String {
     out
 }
 
-/// A task's `collision` and `collision_penalty` lines (empty when it has neither).
+/// A task's end-rule lines, `collision`, `collision_penalty`, `failure` and
+/// `failure_penalty`, those it has (empty when none).
 fn collision_rule(task: &Task) -> String {
     let mut out = String::new();
-    if let Some(c) = task.collision {
-        let _ = writeln!(out, "collision = \"{}\"", c.name());
-    }
-    if let Some(p) = task.collision_penalty {
-        let _ = writeln!(out, "collision_penalty = {}", toml::Value::Float(p));
+    for (key, rule, penalty) in [
+        ("collision", task.collision, task.collision_penalty),
+        ("failure", task.failure, task.failure_penalty),
+    ] {
+        if let Some(c) = rule {
+            let _ = writeln!(out, "{key} = \"{}\"", c.name());
+        }
+        if let Some(p) = penalty {
+            let _ = writeln!(out, "{key}_penalty = {}", toml::Value::Float(p));
+        }
     }
     out
 }

@@ -123,10 +123,14 @@ impl GoalVecEnv for ReachVecEnv {
 
     fn compute_terminated(&self, achieved: &[f32], desired: &[f32], out: &mut [bool]) -> bool {
         // The step's own rule (env.rs `EnvState::step`): terminated = terminate_on_success and
-        // distance strictly below the success distance. With `collision = "terminate"` a
-        // collision terminates too, which the goals cannot tell: the stored flags are kept.
+        // distance strictly below the success distance. With `collision` or `failure` =
+        // "terminate" a failure terminates too, which the goals cannot tell: the stored flags
+        // are kept.
         let cfg = self.spec.config();
-        if !cfg.terminate_on_success || self.spec.collision() == armgym_env::CollisionEnd::Terminate
+        let terminate = armgym_env::EndRule::Terminate;
+        if !cfg.terminate_on_success
+            || self.spec.collision() == terminate
+            || self.spec.failure() == terminate
         {
             return false;
         }
