@@ -31,10 +31,30 @@ def cell(p):
     )
 
 
-def collision(c):
-    """`environment.collision` and its penalty (runs from before the keys truncate, unpenalised)."""
+def rule(c, key):
+    """`environment.KEY` and `KEY_penalty` as the run resolved them: the run's own values, else the
+    robot file's task's (marked "task"), else the thesis's truncation without penalty (also what
+    runs from before the keys did)."""
     env = c["environment"]
-    return "%s, %g" % (env.get("collision", "truncate"), env.get("collision_penalty", 0.0))
+    if key in env or key + "_penalty" in env:
+        return "%s, %g" % (env.get(key, "truncate"), env.get(key + "_penalty", 0.0))
+    try:
+        with open(c["robot"]["file"], "rb") as f:
+            task = tomllib.load(f).get("tasks", {}).get(env["task"], {})
+    except OSError:
+        task = {}
+    if key in task or key + "_penalty" in task:
+        return "%s, %g (task)" % (task.get(key, "truncate"), task.get(key + "_penalty", 0.0))
+    return "truncate, 0"
+
+
+def collision(c):
+    """The collision rule, and the failure rule where it is not the thesis's."""
+    out = rule(c, "collision")
+    failure = rule(c, "failure")
+    if failure != "truncate, 0":
+        out += "; failure: " + failure
+    return out
 
 
 def main():
