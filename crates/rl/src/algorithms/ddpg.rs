@@ -53,6 +53,9 @@ pub struct DdpgConfig {
     pub random_action_prob: f64,
     /// Weight λ of the actor's action penalty `λ·mean(μ(s)²)`. SB3: 0; Table B.1: 1.0.
     pub action_l2: f64,
+    /// Weight λ_u of the actor's pre-activation penalty `λ_u·mean(u(s)²)`, `u` before the tanh
+    /// ([`crate::algorithms::td3::Td3Config::preactivation_l2`]). SB3 and the thesis: 0.
+    pub preactivation_l2: f64,
     /// Observations clipped to ±this before the networks; `None`: not clipped (SB3, thesis).
     pub obs_clip: Option<f64>,
 }
@@ -75,6 +78,7 @@ impl Default for DdpgConfig {
             action_noise: None,
             random_action_prob: 0.0,
             action_l2: 0.0,
+            preactivation_l2: 0.0,
             obs_clip: None,
         }
     }
@@ -100,7 +104,11 @@ impl AgentConfig for DdpgConfig {
     fn validate_own(&self) -> Result<()> {
         require(self.action_l2 >= 0.0, || {
             "action_l2 must be non-negative".into()
-        })
+        })?;
+        require(
+            self.preactivation_l2.is_finite() && self.preactivation_l2 >= 0.0,
+            || "preactivation_l2 must be finite and non-negative".into(),
+        )
     }
 }
 
@@ -140,6 +148,7 @@ impl Td3Variant for DdpgConfig {
             action_noise: self.action_noise,
             random_action_prob: self.random_action_prob,
             action_l2: self.action_l2,
+            preactivation_l2: self.preactivation_l2,
             obs_clip: self.obs_clip,
         }
     }

@@ -70,6 +70,12 @@ pub struct Td3Config {
     /// Weight λ of the action penalty `λ·mean(μ(s)²)` added to the actor loss. SB3: 0;
     /// Table B.1: 1.0.
     pub action_l2: f64,
+    /// Weight λ_u of the pre-activation penalty `λ_u·mean(u(s)²)` added to the actor loss, `u`
+    /// the actor's output before its tanh (rlkit's `policy_pre_activation_weight`). A
+    /// saturated tanh passes almost no gradient, so an actor pinned at a corner of the action
+    /// box stays there; this term pulls `u` back without limiting the actions themselves
+    /// (at |u| = 2, |μ| = 0.96). SB3 and the thesis: 0.
+    pub preactivation_l2: f64,
     /// Observations are clipped to ±this before entering any network; `None`: not clipped.
     /// SB3 and the published runs: none; Table B.1: 1.
     pub obs_clip: Option<f64>,
@@ -96,6 +102,7 @@ impl Default for Td3Config {
             action_noise: None,
             random_action_prob: 0.0,
             action_l2: 0.0,
+            preactivation_l2: 0.0,
             obs_clip: None,
         }
     }
@@ -130,7 +137,11 @@ impl AgentConfig for Td3Config {
         })?;
         require(self.action_l2 >= 0.0, || {
             "action_l2 must be non-negative".into()
-        })
+        })?;
+        require(
+            self.preactivation_l2.is_finite() && self.preactivation_l2 >= 0.0,
+            || "preactivation_l2 must be finite and non-negative".into(),
+        )
     }
 }
 
@@ -287,11 +298,13 @@ impl OffPolicyAlgorithm for Td3 {
         )?;
         core.times.critic_s += clock.lap();
 
-        // Delayed policy update (DDPG: every step): actor loss −mean Q_1(s, μ(s)) (+ λ·mean μ(s)²).
+        // Delayed policy update (DDPG: every step): actor loss −mean Q_1(s, μ(s)) (+ λ·mean μ(s)²
+        // + λ_u·mean u(s)², u before the tanh).
         let mut actor_value = None;
         if step.is_multiple_of(c.policy_delay) {
             // (As two half-batch terms side by side: ActorCriticNets::actor_loss_gradient.)
-            let (value, grads) = nets.actor_loss_gradient(&b.obs, rows, c.action_l2);
+            let (value, grads) =
+                nets.actor_loss_gradient(&b.obs, rows, c.action_l2, c.preactivation_l2);
             actor_value = Some(finite_value(value, name, "actor", step)?);
             core.times.actor_s += clock.lap();
             // The actor's Adam step, then the soft target updates θ' ← τθ + (1 − τ)θ' (the

@@ -299,18 +299,21 @@ impl ActorCriticNets<Actor> {
         })
     }
 
-    /// The deterministic policy gradient's actor loss `−mean Q_1(s, μ(s)) (+ λ·mean μ(s)²)`
+    /// The deterministic policy gradient's actor loss `−mean Q_1(s, μ(s)) (+ λ·mean μ(s)²
+    /// + λ_u·mean u(s)²`, `μ = tanh(u)`)
     /// (DDPG and TD3, SB3's `actor_loss`) for the batch's observations `obs` (`rows ×
     /// obs_dim`), its value and its gradient with respect to the actor, the critic held
     /// constant (its parameters get no gradient). Computed by the fused passes
     /// ([`crate::kernels`]) as two half-batch terms side by side, each batch mean a sum divided
     /// by the whole batch size, the gradients summed first half + second half
-    /// ([`halves::map_halves`]). `action_l2` is λ; 0 leaves the term out.
+    /// ([`halves::map_halves`]). `action_l2` is λ and `preactivation_l2` λ_u; 0 leaves a term
+    /// out.
     pub fn actor_loss_gradient(
         &self,
         obs: &[f32],
         rows: usize,
         action_l2: f64,
+        preactivation_l2: f64,
     ) -> (f32, GradientsParams) {
         let (actor, q1) = (
             MlpView::of(&self.actor.net),
@@ -319,7 +322,8 @@ impl ActorCriticNets<Actor> {
         let obs_dim = actor.d_in();
         let terms = halves::map_halves(rows, |range| {
             let s = &obs[range.start * obs_dim..range.end * obs_dim];
-            actor_term(&actor, &q1, s, range.len(), rows, action_l2 as f32)
+            let penalties = [action_l2 as f32, preactivation_l2 as f32];
+            actor_term(&actor, &q1, s, range.len(), rows, penalties)
         });
         drop((actor, q1));
         let (value, grads) = sum_terms(terms);
@@ -327,21 +331,29 @@ impl ActorCriticNets<Actor> {
     }
 }
 
-/// The term of `−mean Q_1(s, μ(s)) + λ·mean μ(s)²` for `n` rows `s` of a batch of `batch` rows,
-/// and its gradient with respect to the actor's parameters: `μ = tanh(actor(s))`, the critic's
-/// input gradient at `[s, μ]` carried back through tanh into the actor.
+/// The term of `−mean Q_1(s, μ(s)) + λ·mean μ(s)² + λ_u·mean u(s)²` for `n` rows `s` of a batch
+/// of `batch` rows (`[λ, λ_u] = penalties`), and its gradient with respect to the actor's
+/// parameters: `μ = tanh(u)`, `u = actor(s)`, the critic's input gradient at `[s, μ]` carried
+/// back through tanh into the actor.
 fn actor_term(
     actor: &MlpView,
     q1: &MlpView,
     s: &[f32],
     n: usize,
     batch: usize,
-    action_l2: f32,
+    penalties: [f32; 2],
 ) -> (f32, MlpGrads) {
+    let [action_l2, preactivation_l2] = penalties;
     let (obs_dim, act_dim) = (actor.d_in(), actor.d_out());
     with_scratch(|scratch| {
         let pre = forward(actor, s, n, &mut scratch.actor);
         let pi: Vec<f32> = pre.iter().map(|v| v.tanh()).collect();
+        // The pre-activations outlive the actor scratch's reuse below only when penalised.
+        let u: Vec<f32> = if preactivation_l2 > 0.0 {
+            pre.to_vec()
+        } else {
+            Vec::new()
+        };
         concat_columns(&mut scratch.input, s, obs_dim, &pi, act_dim);
         let q = forward(q1, &scratch.input, n, &mut scratch.critic);
         let b = batch as f32;
@@ -359,6 +371,9 @@ fn actor_term(
         if action_l2 > 0.0 {
             value += pi.iter().map(|p| p * p).sum::<f32>() / per_action * action_l2;
         }
+        if preactivation_l2 > 0.0 {
+            value += u.iter().map(|u| u * u).sum::<f32>() / per_action * preactivation_l2;
+        }
         let d_pre = sized(&mut scratch.actor.deltas[0], n * act_dim);
         for r in 0..n {
             for j in 0..act_dim {
@@ -367,7 +382,11 @@ fn actor_term(
                 if action_l2 > 0.0 {
                     d += 2.0 * p / per_action * action_l2;
                 }
-                d_pre[r * act_dim + j] = d * (1.0 - p * p);
+                let mut du = d * (1.0 - p * p);
+                if preactivation_l2 > 0.0 {
+                    du += 2.0 * u[r * act_dim + j] / per_action * preactivation_l2;
+                }
+                d_pre[r * act_dim + j] = du;
             }
         }
         let grads = param_grads(actor, s, &mut scratch.actor, &mut scratch.input_grad);
@@ -408,12 +427,14 @@ mod tests {
         let rows = 13;
         let obs = crate::kernels::seeded_values(rows * 5, 14, false);
         let s = crate::nets::tensors::matrix(&obs, rows, 5, &nets.inner);
-        let action_l2 = 0.7;
+        let (action_l2, preactivation_l2) = (0.7, 0.3);
 
         let critic = nets.critic.clone().no_grad();
         let pi = nets.actor.forward(s.clone().autodiff());
+        let u = nets.actor.net.forward(s.clone().autodiff());
         let loss = critic.q1(s.clone().autodiff(), pi.clone()).mean().neg()
-            + pi.square().mean().mul_scalar(action_l2);
+            + pi.square().mean().mul_scalar(action_l2)
+            + u.square().mean().mul_scalar(preactivation_l2);
         let want_value = loss.clone().into_scalar::<f32>();
         let want = GradientsParams::from_grads(loss.backward(), &nets.actor);
 
@@ -423,7 +444,8 @@ mod tests {
                 .num_threads(threads)
                 .build()
                 .unwrap();
-            let (value, grads) = pool.install(|| nets.actor_loss_gradient(&obs, rows, action_l2));
+            let (value, grads) =
+                pool.install(|| nets.actor_loss_gradient(&obs, rows, action_l2, preactivation_l2));
             assert!(
                 (value - want_value).abs() <= 1e-6 * want_value.abs().max(1.0),
                 "{value} vs {want_value}"
@@ -489,7 +511,7 @@ mod tests {
         };
 
         let mut want = build();
-        let (_, grads) = want.actor_loss_gradient(&obs, rows, 0.0);
+        let (_, grads) = want.actor_loss_gradient(&obs, rows, 0.0, 0.0);
         step_in_place(&mut want.actor_optim, lr, &mut want.actor, grads);
         let critic_target =
             polyak_update(&want.critic, std::mem::take(&mut want.critic_target), tau);
@@ -508,7 +530,7 @@ mod tests {
                 .unwrap();
             let mut nets = build();
             pool.install(|| {
-                let (_, grads) = nets.actor_loss_gradient(&obs, rows, 0.0);
+                let (_, grads) = nets.actor_loss_gradient(&obs, rows, 0.0, 0.0);
                 nets.step_actor_and_update_targets(lr, grads, tau);
             });
             assert_eq!(
