@@ -299,10 +299,9 @@ impl ActorCriticNets<Actor> {
         })
     }
 
-    /// The deterministic policy gradient's actor loss `−mean Q_1(s, μ(s)) (+ λ·mean μ(s)²
-    /// + λ_u·mean u(s)²`, `μ = tanh(u)`)
-    /// (DDPG and TD3, SB3's `actor_loss`) for the batch's observations `obs` (`rows ×
-    /// obs_dim`), its value and its gradient with respect to the actor, the critic held
+    /// The deterministic policy gradient's actor loss `−mean Q_1(s, μ(s))`, plus
+    /// `λ·mean μ(s)²` and `λ_u·mean u(s)²` with `μ = tanh(u)` (DDPG and TD3, SB3's
+    /// `actor_loss`) for the batch's observations `obs` (`rows × obs_dim`), its value and its gradient with respect to the actor, the critic held
     /// constant (its parameters get no gradient). Computed by the fused passes
     /// ([`crate::kernels`]) as two half-batch terms side by side, each batch mean a sum divided
     /// by the whole batch size, the gradients summed first half + second half
