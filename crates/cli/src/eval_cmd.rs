@@ -1,22 +1,23 @@
-//! `armgym eval RUN_DIR [--targets 100] [--seed S] [--deterministic] [--actor auto|online|target]`:
+//! `armgym eval RUN_DIR [--targets 100] [--seed S] [--sample] [--actor auto|online|target]`:
 //! the thesis's prediction test (THESIS_CODE.md §2.3) on a trained run's newest checkpoint:
-//! `targets` fresh targets, one episode each, acting as the thesis's scripts did (SB3's `predict`
-//! default: SAC samples from its policy, DDPG and TD3 act deterministically; `--deterministic`
-//! makes SAC give its mean action too; by default (`--actor auto`) DDPG's and TD3's Polyak-averaged
-//! target actor acts, SAC's only actor for SAC; `--actor online` makes the trained actor act, as
-//! the thesis did; the JSON's `"actor"` says which acted); success rate = successes / targets; mean
-//! reward, episode length and absolute position error summed over the *successful* episodes and
-//! divided by the number of targets (the thesis's way), and also divided by the number of successes
-//! (`*_per_success`). The same figures of a straight-line controller (`a = clip((p_d − p)/step)`,
-//! [`armgym_env::policy::proportional`]) on the same targets come under `"straight_line"`: what a
-//! reacher that never detours scores on this draw, so a run is compared with the task's geometry
-//! and not with another draw of targets. JSON on stdout, then a Markdown table row for the policy
-//! and one for the straight line.
+//! `targets` fresh targets, one episode each, acting with the run's delivered policy by default —
+//! DDPG's and TD3's Polyak-averaged target actor (`--actor auto`), SAC's mean action — and the
+//! thesis's way one flag away: `--actor online` makes the trained actor act, `--sample` makes SAC
+//! sample its policy as SB3's `predict` default (`deterministic=False`) and the thesis's scripts
+//! did (the JSON's `"actor"` and `"actions"` say which acted); success rate = successes /
+//! targets; mean reward, episode length and absolute position error summed over the *successful*
+//! episodes and divided by the number of targets (the thesis's way), and also divided by the
+//! number of successes (`*_per_success`). The same figures of a straight-line controller
+//! (`a = clip((p_d − p)/step)`, [`armgym_env::policy::proportional`]) on the same targets come
+//! under `"straight_line"`: what a reacher that never detours scores on this draw, so a run is
+//! compared with the task's geometry and not with another draw of targets. JSON on stdout, then
+//! a Markdown table row for the policy and one for the straight line.
 
+use crate::actions_arg::ActionsArg;
 use crate::train_cmd::ActorArg;
 use armgym_rl::ReachVecEnv;
 use armgym_rl::RlError;
-use armgym_rl::{evaluate, evaluate_with, EvalActions, Scores};
+use armgym_rl::{evaluate, evaluate_with, Scores};
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -31,10 +32,9 @@ pub struct EvalArgs {
     /// Seed of the targets.
     #[arg(long, default_value_t = 12345)]
     pub seed: u64,
-    /// Act with the policy's mean action (matters for SAC only); without it, as SB3's
-    /// `predict` and the thesis's prediction scripts: SAC samples.
-    #[arg(long)]
-    pub deterministic: bool,
+    /// How the policy acts: its mean action, or with `--sample` as the thesis (SAC samples).
+    #[command(flatten)]
+    pub actions: ActionsArg,
     /// Which actor acts: `auto` (the run's policy: DDPG/TD3's Polyak-averaged target actor,
     /// SAC's only actor), `online` (the trained actor, as the thesis) or `target`.
     #[arg(long, value_enum, default_value_t = ActorArg::Auto)]
@@ -50,11 +50,7 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     armgym_rl::run::set_threads(resolved.run.training.threads);
     let spec = armgym_rl::run::env_spec(&resolved).map_err(crate::error::InputError)?;
     let mut env = ReachVecEnv::new(spec.clone(), args.targets, args.seed);
-    let how = if args.deterministic {
-        EvalActions::Deterministic
-    } else {
-        EvalActions::Predict
-    };
+    let how = args.actions.how();
     let rows = evaluate(agent.as_mut(), &mut env, args.seed, how)?;
     let mut line_env = ReachVecEnv::new(spec.clone(), args.targets, args.seed);
     let line_rows = evaluate_with(&mut line_env, args.seed, &mut |flat, actions| {
@@ -68,7 +64,7 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         "algorithm": agent.name(),
         "targets": args.targets,
         "seed": args.seed,
-        "actions": if args.deterministic { "deterministic" } else { "predict" },
+        "actions": how.name(),
         "actor": acting.name(),
     });
     policy.write_into(&mut json);

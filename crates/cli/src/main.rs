@@ -4,6 +4,7 @@
 //! errors into exit codes: 0 success, 2 bad input (usage errors from clap, and
 //! [`error::InputError`]: malformed CSV or robot files, bad option values), 1 anything else.
 
+mod actions_arg;
 mod bench_collision;
 mod bench_env;
 mod bench_kinematics;

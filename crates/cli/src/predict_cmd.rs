@@ -1,13 +1,13 @@
-//! `armgym predict RUN_DIR [--target x,y,z|random] [--out DIR] [--seed S] [--deterministic]
+//! `armgym predict RUN_DIR [--target x,y,z|random] [--out DIR] [--seed S] [--sample]
 //! [--actor auto|online|target]`: one episode of a trained run's policy towards one target, the
 //! end-effector path, and its smoothing by a cubic B-spline as in the thesis's static-target
 //! test (THESIS_CODE.md §2.4, §7.5).
 //!
 //! * The run is loaded exactly as `armgym eval` loads it (resolved `config.toml`, newest
-//!   checkpoint = the final one of a finished run), and acts as `armgym eval` does: as the
-//!   thesis's scripts did, through SB3's `predict` with its default `deterministic=False`
-//!   ([`armgym_rl::Agent::act_predict`]: a SAC policy samples, without exploration noise), or
-//!   with `--deterministic` the policy's mean action. DDPG and TD3 are deterministic either
+//!   checkpoint = the final one of a finished run), and acts as `armgym eval` does: the
+//!   policy's mean action by default, or with `--sample` as the thesis's scripts did, through
+//!   SB3's `predict` with its default `deterministic=False` ([`armgym_rl::Agent::act_predict`]:
+//!   a SAC policy samples, without exploration noise). DDPG and TD3 are deterministic either
 //!   way; by default (`--actor auto`, as in `armgym eval`) their Polyak-averaged target actor
 //!   acts, SAC's only actor for SAC; `--actor online` makes the trained actor act (the thesis).
 //! * Target: `--target x,y,z` (m); `--target random`, the first target of
@@ -59,10 +59,9 @@ pub struct PredictArgs {
     /// Seed of the environment's random stream (draws the target of `--target random`).
     #[arg(long, default_value_t = 12345)]
     pub seed: u64,
-    /// Act with the policy's mean action (SAC) instead of as SB3's `predict` does by default
-    /// (SAC samples its policy); DDPG and TD3 are deterministic either way.
-    #[arg(long)]
-    pub deterministic: bool,
+    /// How the policy acts: its mean action, or with `--sample` as the thesis (SAC samples).
+    #[command(flatten)]
+    pub actions: crate::actions_arg::ActionsArg,
     /// Which actor acts: `auto` (the run's policy: DDPG/TD3's Polyak-averaged target actor,
     /// SAC's only actor), `online` (the trained actor, as the thesis) or `target`.
     #[arg(long, value_enum, default_value_t = crate::train_cmd::ActorArg::Auto)]
@@ -260,7 +259,12 @@ pub fn run(args: &PredictArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         );
     }
 
-    let ep = armgym_rl::run_episode(agent.as_mut(), &mut env, target, args.deterministic)?;
+    let ep = armgym_rl::run_episode(
+        agent.as_mut(),
+        &mut env,
+        target,
+        args.actions.how().is_deterministic(),
+    )?;
     let smooth =
         smooth_path(&ep.path).map_err(|e| anyhow::anyhow!("cannot smooth the path: {e}"))?;
 
@@ -298,7 +302,7 @@ pub fn run(args: &PredictArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         "actor": acting.name(),
         "robot": spec.robot().name(),
         "task": task.name,
-        "actions": if args.deterministic { "deterministic" } else { "predict" },
+        "actions": args.actions.how().name(),
         "seed": args.seed,
         "target": target,
         "target_source": source,

@@ -140,7 +140,12 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> anyhow::Result<()> {
                         RunState::Done => String::new(),
                         RunState::Resume(_) => command_line(&exe, &child_args(r, Stage::Resume)),
                         RunState::Trained => {
-                            command_line(&exe, &child_args(r, Stage::Predict { target: false }))
+                            match r.predictions().into_iter().find(|&p| {
+                                state::read_prediction(&r.dir.join(p.file()), p).is_none()
+                            }) {
+                                Some(p) => command_line(&exe, &child_args(r, Stage::Predict(p))),
+                                None => String::new(),
+                            }
                         }
                         _ => command_line(&exe, &child_args(r, Stage::Train)),
                     };

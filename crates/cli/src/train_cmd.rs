@@ -210,7 +210,7 @@ pub fn run(args: &TrainArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             resolved.run.training.eval_episodes.max(1),
             crate::view_cmd::DEFAULT_SEED,
             ActorArg::Auto,
-            false,
+            true,
             &file,
         ) {
             Ok(w) => json["view"] = serde_json::Value::String(w.file.display().to_string()),

@@ -1,10 +1,10 @@
 //! `armgym view RUN_DIR [--episodes N] [--seed S] [--actor auto|online|target]
-//! [--deterministic] [--out FILE]` and `armgym view ROBOT.toml [--input Q.csv] [--task NAME]
+//! [--sample] [--out FILE]` and `armgym view ROBOT.toml [--input Q.csv] [--task NAME]
 //! [--out FILE]`: one self-contained HTML page (no server, no network: three.js is embedded in
 //! the binary) that shows the arm in 3-D and animates episodes ([`armgym_view`]).
 //!
 //! * A run directory: the trained policy acts as in `armgym predict` (`--actor`,
-//!   `--deterministic`) for N episodes (default 10); episode i goes to the first target of
+//!   `--sample`) for N episodes (default 10); episode i goes to the first target of
 //!   environment i of a batch seeded with S (default 12345), i.e. the targets of
 //!   `armgym eval --targets N --seed S`. Each shows its trail (the achieved goal), its
 //!   B-spline smoothing as `armgym predict` computes it, the target, its end reason and final
@@ -39,9 +39,10 @@ pub struct ViewArgs {
     /// Which actor of a run acts: `auto` (the run's policy), `online` or `target`.
     #[arg(long, value_enum)]
     pub actor: Option<ActorArg>,
-    /// A run's policy acts with its mean action (matters for SAC only).
-    #[arg(long)]
-    pub deterministic: bool,
+    /// How a run's policy acts: its mean action, or with `--sample` as the thesis (SAC
+    /// samples).
+    #[command(flatten)]
+    pub actions: crate::actions_arg::ActionsArg,
     /// Joint configurations to show with a robot file (CSV `q1,…,qn`, one frame per row).
     #[arg(long, value_name = "Q.csv")]
     pub input: Option<PathBuf>,
@@ -231,17 +232,17 @@ pub fn run(args: &ViewArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             args.episodes.unwrap_or(DEFAULT_EPISODES),
             args.seed.unwrap_or(DEFAULT_SEED),
             args.actor.unwrap_or_default(),
-            args.deterministic,
+            args.actions.how().is_deterministic(),
             &file,
         )?
     } else if p.is_file() {
         if args.episodes.is_some()
             || args.seed.is_some()
             || args.actor.is_some()
-            || args.deterministic
+            || args.actions != crate::actions_arg::ActionsArg::default()
         {
             return Err(InputError(format!(
-                "{}: --episodes, --seed, --actor and --deterministic are for a run directory; \
+                "{}: --episodes, --seed, --actor and --sample are for a run directory; \
                  a robot file shows --input's configurations",
                 p.display()
             ))

@@ -104,7 +104,7 @@ fn predict_static_target_json_files_and_the_thesis_fit() {
     );
     assert_eq!(j["target_source"], "static");
     assert_eq!(j["target_in_target_box"], true);
-    assert_eq!(j["actions"], "predict");
+    assert_eq!(j["actions"], "deterministic");
     assert_eq!(j["algorithm"], "TD3");
 
     let path = points(&j["path"]);
@@ -383,7 +383,7 @@ fn committed_runs_pass_the_prediction_test() {
         let j = eval_json(run, &dir, &["--actor", "online"]);
         assert_eq!(j["actor"], "online", "{run}");
         assert_eq!(j["targets"], 100, "{run}");
-        assert_eq!(j["actions"], "predict", "{run}");
+        assert_eq!(j["actions"], "deterministic", "{run}");
         assert_eq!(j["success_rate"], 1.0, "{run}: {j}");
         assert_straight(run, &j);
         let ape = j["mean_abs_position_error"].as_f64().expect("APE");
@@ -405,9 +405,10 @@ fn committed_runs_pass_the_prediction_test() {
         assert_ne!(ape_t, ape, "{run}: the two actors act alike");
         // Without `--actor`, the run's delivered policy: DDPG's/TD3's target actor, bit for bit.
         assert_eq!(eval_json(run, &dir, &[]), jt, "{run}");
-        // DDPG and TD3 act deterministically either way: `--deterministic` changes nothing.
-        let jd = eval_json(run, &dir, &["--actor", "online", "--deterministic"]);
-        assert_eq!(jd["actions"], "deterministic", "{run}");
+        // DDPG and TD3 act deterministically either way: `--sample` (the thesis's way for SAC)
+        // changes nothing.
+        let jd = eval_json(run, &dir, &["--actor", "online", "--sample"]);
+        assert_eq!(jd["actions"], "predict", "{run}");
         for key in [
             "success_rate",
             "mean_reward",
@@ -425,11 +426,11 @@ fn committed_runs_pass_the_prediction_test() {
         };
         let p = predict(&["--actor", "online"]);
         assert_eq!(p["success"], true, "{run}: {p}");
-        assert_eq!(p["actions"], "predict", "{run}");
+        assert_eq!(p["actions"], "deterministic", "{run}");
         assert_eq!(p["actor"], "online", "{run}");
-        // The same path with `--deterministic` (DDPG, TD3).
-        let pd = predict(&["--actor", "online", "--deterministic"]);
-        assert_eq!(pd["actions"], "deterministic", "{run}");
+        // The same path with `--sample` (DDPG, TD3).
+        let pd = predict(&["--actor", "online", "--sample"]);
+        assert_eq!(pd["actions"], "predict", "{run}");
         assert_eq!(p["path"], pd["path"], "{run}");
         let pt = predict(&["--actor", "target"]);
         assert_eq!(pt["success"], true, "{run}: {pt}");

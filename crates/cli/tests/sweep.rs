@@ -548,3 +548,108 @@ fn runs_that_stop_at_their_criterion_are_done() {
     assert!(status.status.success(), "{}", text(&status));
     assert!(text(&status).contains("done 4"), "{}", text(&status));
 }
+
+/// A SAC run of a sweep ends with two prediction tests: the thesis's way (the trained actor
+/// sampling, as SB3's `predict` default) and the policy it delivers (its mean action), which is
+/// bit for bit what `armgym eval` gives without options; the report puts both in the
+/// prediction tables and a run without the second is trained, not done.
+#[test]
+fn a_sac_run_is_tested_the_thesis_s_way_and_as_delivered() {
+    let b = base("sac");
+    let out = b.join("out");
+    let exp = root().join("experiments/ur3_e1_sac.toml");
+    let file = b.join("sac.toml");
+    std::fs::write(
+        &file,
+        format!(
+            "name = \"sac\"\nexperiments = [{:?}]\nseeds = [4]\nsteps = 300\nthreads = 1\n\
+             workers = 1\nout = {:?}\n\n[set.training]\neval_every = 0\ncheckpoint_every = 0\n\
+             log_interval = 2\n\n[set.agent]\nbatch_size = 32\n\
+             net_arch = {{ hidden = [32, 32], activation = \"relu\" }}\n\n\
+             [set.environment.ik]\npreset = \"fast\"\n\n[set.logging]\ntensorboard = false\n",
+            exp.display().to_string(),
+            out.display().to_string()
+        ),
+    )
+    .unwrap();
+    let o = sweep(&file, &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    let d = run_dirs(&out).pop().expect("a run directory");
+    let thesis = prediction(&d, "eval_prediction.txt");
+    let mean = prediction(&d, "eval_prediction_deterministic.txt");
+    assert_eq!(thesis["algorithm"], "SAC");
+    assert_eq!(
+        (&thesis["actor"], &thesis["actions"]),
+        (&"online".into(), &"predict".into())
+    );
+    assert_eq!(
+        (&mean["actor"], &mean["actions"]),
+        (&"online".into(), &"deterministic".into())
+    );
+    assert!(!d.join("eval_prediction_target.txt").exists());
+    // Sampling and the mean action act differently, so the comparisons below can fail.
+    assert_ne!(
+        thesis["mean_reward_all"], mean["mean_reward_all"],
+        "{thesis}\n{mean}"
+    );
+    // The delivered test is `armgym eval`'s default.
+    let dir_s = d.display().to_string();
+    let e = armgym()
+        .args(["eval", &dir_s, "--targets", "100", "--seed", "12345"])
+        .output()
+        .unwrap();
+    assert!(e.status.success(), "{}", text(&e));
+    let mut default: serde_json::Value = serde_json::Deserializer::from_slice(&e.stdout)
+        .into_iter()
+        .next()
+        .unwrap()
+        .unwrap();
+    default.as_object_mut().unwrap().remove("run_dir");
+    assert_eq!(default, mean);
+
+    // The report: both policies, the delivered one named.
+    let rep = b.join("report");
+    let o = armgym()
+        .args(["report", &out.display().to_string()])
+        .args(["--out", &rep.display().to_string()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let runs = std::fs::read_to_string(rep.join("runs.csv")).unwrap();
+    for (key, json) in [
+        ("predict.position_error", &thesis),
+        ("predict_delivered.position_error", &mean),
+    ] {
+        let row = runs
+            .lines()
+            .find(|l| l.contains(&format!(",{key},")))
+            .unwrap_or_else(|| panic!("no {key} in\n{runs}"));
+        let v: f64 = row.split(',').nth_back(1).unwrap().parse().unwrap();
+        let want = json["mean_abs_position_error"].as_f64().unwrap();
+        assert!((v - want).abs() < 1e-12, "{key}: {v} against {want}");
+    }
+
+    // Without the delivered test the run is trained, not done: the next sweep runs that test
+    // alone and writes the same file.
+    let trained_at = std::fs::metadata(d.join("summary.json"))
+        .unwrap()
+        .modified()
+        .unwrap();
+    std::fs::remove_file(d.join("eval_prediction_deterministic.txt")).unwrap();
+    let st = sweep(&file, &["--status"]);
+    assert!(!text(&st).contains("done 1"), "{}", text(&st));
+    let o = sweep(&file, &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(prediction(&d, "eval_prediction_deterministic.txt"), mean);
+    assert_eq!(
+        std::fs::metadata(d.join("summary.json"))
+            .unwrap()
+            .modified()
+            .unwrap(),
+        trained_at,
+        "the run was trained again"
+    );
+    let st = sweep(&file, &["--status"]);
+    assert!(text(&st).contains("1 runs: done 1"), "{}", text(&st));
+    let _ = std::fs::remove_dir_all(&b);
+}

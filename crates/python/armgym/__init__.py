@@ -79,11 +79,12 @@ class Policy:
     def __init__(self, native: _armgym.Policy):
         self._policy = native
 
-    def predict(self, obs, deterministic: bool = False) -> np.ndarray:
+    def predict(self, obs, deterministic: bool = True) -> np.ndarray:
         """Actions for one observation or a batch: a ``Dict`` observation (arrays of shape
-        ``(k,)`` or ``(N, k)``) or flat rows ``(N, 12)``. ``deterministic=False`` is SB3's
-        ``predict`` default, as ``armgym eval`` acts (DDPG and TD3 are deterministic either
-        way; SAC samples); ``True`` gives SAC's mean action."""
+        ``(k,)`` or ``(N, k)``) or flat rows ``(N, 12)``. By default the policy's mean action,
+        as ``armgym eval`` acts (the precise policy); ``deterministic=False`` is SB3's
+        ``predict`` default and the thesis's way, as ``armgym eval --sample``: SAC samples
+        (DDPG and TD3 are deterministic either way). Unlike SB3, ``True`` is the default."""
         return self._policy.predict(flatten_obs(obs), deterministic)
 
     @property

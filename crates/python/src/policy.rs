@@ -1,7 +1,8 @@
 //! `Policy`: a trained run's actor (`armgym.load_policy`), loaded as `armgym eval` loads it
 //! ([`armgym_rl::run::load_policy_run`]: the resolved `config.toml`, the newest checkpoint, else
-//! the final policy folder) and acting as it acts: SB3's `predict` (DDPG and TD3 give their
-//! deterministic action, SAC samples) or, with `deterministic`, the mean action.
+//! the final policy folder) and acting as it acts: the policy's mean action by default, or with
+//! `deterministic=False` as SB3's `predict` default (`armgym eval --sample`: SAC samples; DDPG
+//! and TD3 give their deterministic action either way).
 
 use crate::arrays::{new2, rows};
 use crate::options;
@@ -65,9 +66,10 @@ impl PyPolicy {
         })
     }
 
-    /// `predict(obs, deterministic=False)`: actions `(N, 3)` (float32) for flat observation
-    /// rows `(N, 12)` or one `(12,)` (then `(3,)`), as `armgym eval` acts.
-    #[pyo3(signature = (obs, deterministic=false))]
+    /// `predict(obs, deterministic=True)`: actions `(N, 3)` (float32) for flat observation
+    /// rows `(N, 12)` or one `(12,)` (then `(3,)`), as `armgym eval` acts (`False`: as
+    /// `armgym eval --sample`).
+    #[pyo3(signature = (obs, deterministic=true))]
     fn predict<'py>(
         &mut self,
         py: Python<'py>,

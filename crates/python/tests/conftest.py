@@ -104,3 +104,16 @@ def tiny_run(tmp_path_factory) -> Path:
     run = d / "run"
     armgym_cli("train", exp, "--out", run)
     return run
+
+
+@pytest.fixture(scope="session")
+def tiny_sac_run(tmp_path_factory) -> Path:
+    """The same 400-step run with SAC: a policy whose sampled and mean actions differ."""
+    d = tmp_path_factory.mktemp("sac_run")
+    exp = d / "tiny_sac.toml"
+    text = TINY_EXPERIMENT.format(robot=UR3, dir=d / "logs")
+    assert 'algorithm = "td3"' in text
+    exp.write_text(text.replace('algorithm = "td3"', 'algorithm = "sac"'))
+    run = d / "run"
+    armgym_cli("train", exp, "--out", run)
+    return run

@@ -109,3 +109,26 @@ def test_policy_errors(tiny_run, tmp_path):
     policy = armgym.load_policy(tiny_run)
     with pytest.raises(ValueError, match=r"obs: expected shape \(N, 12\)"):
         policy.predict(np.zeros((2, 11), np.float32))
+
+
+def test_sac_acts_with_its_mean_action_by_default_and_samples_on_request(tiny_sac_run):
+    targets, seed = 40, 77
+    cli = json_head(armgym_cli("eval", tiny_sac_run, "--targets", targets, "--seed", seed))
+    assert cli["algorithm"] == "SAC" and cli["actions"] == "deterministic"
+    policy = armgym.load_policy(tiny_sac_run)
+    # `predict`'s default is `armgym eval`'s: the mean action, reproduced to 1e-6.
+    mine = python_eval(policy, targets, seed)
+    for key, value in mine.items():
+        assert value == pytest.approx(cli[key], abs=1e-6), key
+    # `deterministic=False` (`armgym eval --sample`, the thesis's way) samples: two calls on
+    # the same observations differ from each other and from the mean action.
+    sampled = json_head(
+        armgym_cli("eval", tiny_sac_run, "--targets", targets, "--seed", seed, "--sample")
+    )
+    assert sampled["actions"] == "predict"
+    obs, _ = policy.make_vec(8, seed=1).reset(seed=1)
+    mean = policy.predict(obs)
+    np.testing.assert_array_equal(mean, policy.predict(obs, deterministic=True))
+    a, b = policy.predict(obs, deterministic=False), policy.predict(obs, deterministic=False)
+    assert not np.allclose(a, b) and not np.allclose(a, mean)
+    assert np.all(np.abs(a) <= 1)

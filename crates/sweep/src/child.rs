@@ -7,7 +7,7 @@ use std::process::{Child, Command, Stdio};
 
 use crate::error::{io_err, Result, SweepError};
 use crate::expand::Run;
-use crate::state::{PREDICTION_FILE, PREDICTION_SEED, PREDICTION_TARGETS, PREDICTION_TARGET_FILE};
+use crate::state::{Prediction, PREDICTION_SEED, PREDICTION_TARGETS};
 
 /// The log of a run's children (their standard error, and `train`'s summary on stdout).
 pub const LOG_FILE: &str = "sweep.log";
@@ -19,11 +19,8 @@ pub enum Stage {
     Train,
     /// `armgym train --resume DIR`.
     Resume,
-    /// `armgym eval DIR --actor online|target` into the prediction file.
-    Predict {
-        /// Whether the target actor acts.
-        target: bool,
-    },
+    /// `armgym eval DIR …` into a prediction file.
+    Predict(Prediction),
 }
 
 impl Stage {
@@ -32,8 +29,7 @@ impl Stage {
         match self {
             Stage::Train => "train",
             Stage::Resume => "resume",
-            Stage::Predict { target: false } => "predict online",
-            Stage::Predict { target: true } => "predict target",
+            Stage::Predict(p) => p.stage_name(),
         }
     }
 }
@@ -52,27 +48,24 @@ pub fn args(run: &Run, stage: Stage) -> Vec<String> {
             a
         }
         Stage::Resume => vec!["train".into(), "--resume".into(), dir],
-        Stage::Predict { target } => vec![
-            "eval".into(),
-            dir,
-            "--targets".into(),
-            PREDICTION_TARGETS.to_string(),
-            "--seed".into(),
-            PREDICTION_SEED.to_string(),
-            "--actor".into(),
-            if target { "target" } else { "online" }.into(),
-        ],
+        Stage::Predict(p) => {
+            let mut a = vec![
+                "eval".into(),
+                dir,
+                "--targets".into(),
+                PREDICTION_TARGETS.to_string(),
+                "--seed".into(),
+                PREDICTION_SEED.to_string(),
+            ];
+            a.extend(p.eval_args().iter().map(|s| s.to_string()));
+            a
+        }
     }
 }
 
 /// The prediction file a predict stage writes, and the temporary name it is written under.
-pub fn prediction_paths(run: &Run, target: bool) -> (PathBuf, PathBuf) {
-    let name = if target {
-        PREDICTION_TARGET_FILE
-    } else {
-        PREDICTION_FILE
-    };
-    let fin = run.dir.join(name);
+pub fn prediction_paths(run: &Run, which: Prediction) -> (PathBuf, PathBuf) {
+    let fin = run.dir.join(which.file());
     (fin.clone(), fin.with_extension("txt.partial"))
 }
 
@@ -110,8 +103,8 @@ pub fn spawn(exe: &Path, run: &Run, stage: Stage) -> Result<Child> {
         .map_err(io_err(&log_path))?;
     let err = log.try_clone().map_err(io_err(&log_path))?;
     let out: Stdio = match stage {
-        Stage::Predict { target } => {
-            let (_, tmp) = prediction_paths(run, target);
+        Stage::Predict(p) => {
+            let (_, tmp) = prediction_paths(run, p);
             File::create(&tmp).map_err(io_err(&tmp))?.into()
         }
         _ => log.into(),

@@ -42,13 +42,24 @@ impl Run {
         self.resolved.run.training.stop_at_criterion
     }
 
-    /// Whether the agent keeps a target actor (DDPG, TD3), so the prediction test also runs
-    /// with it.
+    /// Whether the agent keeps a target actor (DDPG, TD3), which it delivers as its policy.
     pub fn has_target_actor(&self) -> bool {
         !matches!(
             self.resolved.run.algorithm,
             armgym_rl::schema::AlgorithmConfig::Sac(_)
         )
+    }
+
+    /// The prediction tests the run ends with: the thesis's way, then the delivered policy
+    /// (DDPG's/TD3's target actor, SAC's mean action).
+    pub fn predictions(&self) -> [crate::state::Prediction; 2] {
+        use crate::state::Prediction;
+        let delivered = if self.has_target_actor() {
+            Prediction::TargetActor
+        } else {
+            Prediction::MeanAction
+        };
+        [Prediction::Thesis, delivered]
     }
 
     /// `experiment/variant/seedS`, the run's name in messages.

@@ -107,16 +107,11 @@ fn stages_for(run: &Run, state: &RunState) -> VecDeque<Stage> {
         RunState::Trained | RunState::Done => {}
     }
     let trained_already = matches!(state, RunState::Trained);
-    let online_ok = trained_already
-        && state::read_prediction(&run.dir.join(state::PREDICTION_FILE), "online").is_some();
-    let target_ok = trained_already
-        && state::read_prediction(&run.dir.join(state::PREDICTION_TARGET_FILE), "target").is_some();
     if !matches!(state, RunState::Done) {
-        if !online_ok {
-            s.push_back(Stage::Predict { target: false });
-        }
-        if run.has_target_actor() && !target_ok {
-            s.push_back(Stage::Predict { target: true });
+        for p in run.predictions() {
+            if !(trained_already && state::read_prediction(&run.dir.join(p.file()), p).is_some()) {
+                s.push_back(Stage::Predict(p));
+            }
         }
     }
     s
@@ -305,10 +300,9 @@ pub fn run_local(runs: &[Run], opts: &LocalOptions) -> Result<Outcome> {
             j.child = None;
             let mut ok = status.success();
             if ok {
-                if let Stage::Predict { target } = stage {
-                    let (fin, tmp) = child::prediction_paths(j.run, target);
-                    let actor = if target { "target" } else { "online" };
-                    ok = state::read_prediction(&tmp, actor).is_some()
+                if let Stage::Predict(p) = stage {
+                    let (fin, tmp) = child::prediction_paths(j.run, p);
+                    ok = state::read_prediction(&tmp, p).is_some()
                         && std::fs::rename(&tmp, &fin).is_ok();
                 }
             }

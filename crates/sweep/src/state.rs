@@ -13,10 +13,72 @@ use crate::expand::Run;
 pub const PREDICTION_TARGETS: usize = 100;
 /// Seed of the prediction test's targets.
 pub const PREDICTION_SEED: u64 = 12345;
-/// The prediction test of the trained actor.
+/// The prediction test of the thesis's way: the trained actor, SAC sampling.
 pub const PREDICTION_FILE: &str = "eval_prediction.txt";
 /// The prediction test of the target actor (DDPG, TD3).
 pub const PREDICTION_TARGET_FILE: &str = "eval_prediction_target.txt";
+/// The prediction test of SAC's mean action.
+pub const PREDICTION_MEAN_FILE: &str = "eval_prediction_deterministic.txt";
+
+/// One of the prediction tests a run ends with (`armgym eval` on 100 targets, seed 12345):
+/// the thesis's way, and the policy the run delivers where it differs from it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Prediction {
+    /// As the thesis tested: the trained actor, acting as SB3's `predict` default (SAC samples;
+    /// DDPG and TD3 are deterministic either way).
+    Thesis,
+    /// DDPG's and TD3's delivered policy: the Polyak-averaged target actor.
+    TargetActor,
+    /// SAC's delivered policy: its mean action.
+    MeanAction,
+}
+
+impl Prediction {
+    /// The file in the run directory.
+    pub fn file(self) -> &'static str {
+        match self {
+            Prediction::Thesis => PREDICTION_FILE,
+            Prediction::TargetActor => PREDICTION_TARGET_FILE,
+            Prediction::MeanAction => PREDICTION_MEAN_FILE,
+        }
+    }
+
+    /// `armgym eval`'s `"actor"`.
+    pub fn actor(self) -> &'static str {
+        match self {
+            Prediction::TargetActor => "target",
+            Prediction::Thesis | Prediction::MeanAction => "online",
+        }
+    }
+
+    /// `armgym eval`'s `"actions"` the file must say; `None`: either (a target actor is
+    /// deterministic, and files from before `--sample` say `"predict"`).
+    pub fn actions(self) -> Option<&'static str> {
+        match self {
+            Prediction::Thesis => Some("predict"),
+            Prediction::TargetActor => None,
+            Prediction::MeanAction => Some("deterministic"),
+        }
+    }
+
+    /// The `armgym eval` options that give it.
+    pub fn eval_args(self) -> &'static [&'static str] {
+        match self {
+            Prediction::Thesis => &["--actor", "online", "--sample"],
+            Prediction::TargetActor => &["--actor", "target"],
+            Prediction::MeanAction => &["--actor", "online"],
+        }
+    }
+
+    /// Its name in messages and failure records.
+    pub fn stage_name(self) -> &'static str {
+        match self {
+            Prediction::Thesis => "predict online",
+            Prediction::TargetActor => "predict target",
+            Prediction::MeanAction => "predict mean",
+        }
+    }
+}
 /// A failed run's record.
 pub const FAILED_FILE: &str = "failed.json";
 
@@ -54,7 +116,7 @@ impl RunState {
 /// How a run failed: recorded in `failed.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FailRecord {
-    /// What was running: `train`, `resume`, `predict online`, `predict target`.
+    /// What was running: `train`, `resume`, `predict online`, `predict target`, `predict mean`.
     pub stage: String,
     /// The child's exit code (absent when a signal ended it).
     pub exit_code: Option<i32>,
@@ -76,14 +138,18 @@ pub fn read_summary(run_dir: &Path, steps: u64, stops_at_criterion: bool) -> Opt
 }
 
 /// The JSON object of a prediction file (`armgym eval`'s output: JSON, then Markdown rows),
-/// when it is complete: 100 targets, seed 12345, the given actor, a finite success rate.
-pub fn read_prediction(file: &Path, actor: &str) -> Option<serde_json::Value> {
+/// when it is complete: 100 targets, seed 12345, the test's actor and actions, a finite
+/// success rate.
+pub fn read_prediction(file: &Path, which: Prediction) -> Option<serde_json::Value> {
     let text = std::fs::read_to_string(file).ok()?;
     let mut values = serde_json::Deserializer::from_str(&text).into_iter::<serde_json::Value>();
     let v = values.next()?.ok()?;
     let ok = v["targets"].as_u64() == Some(PREDICTION_TARGETS as u64)
         && v["seed"].as_u64() == Some(PREDICTION_SEED)
-        && v["actor"].as_str() == Some(actor)
+        && v["actor"].as_str() == Some(which.actor())
+        && which
+            .actions()
+            .is_none_or(|a| v["actions"].as_str() == Some(a))
         && v["success_rate"].as_f64().is_some_and(f64::is_finite)
         // The Markdown rows follow the JSON: a file cut short has not got them.
         && text.trim_end().ends_with('|');
@@ -92,9 +158,9 @@ pub fn read_prediction(file: &Path, actor: &str) -> Option<serde_json::Value> {
 
 /// Whether both prediction files a run needs are complete.
 pub fn predictions_complete(run: &Run) -> bool {
-    read_prediction(&run.dir.join(PREDICTION_FILE), "online").is_some()
-        && (!run.has_target_actor()
-            || read_prediction(&run.dir.join(PREDICTION_TARGET_FILE), "target").is_some())
+    run.predictions()
+        .iter()
+        .all(|&p| read_prediction(&run.dir.join(p.file()), p).is_some())
 }
 
 /// The first key at which two tables differ, as a dotted path.

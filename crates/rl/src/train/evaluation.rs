@@ -48,6 +48,22 @@ pub enum EvalActions {
     Predict,
 }
 
+impl EvalActions {
+    /// Its name in the JSON of `armgym eval` and `armgym predict`: `"deterministic"` or
+    /// `"predict"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            EvalActions::Deterministic => "deterministic",
+            EvalActions::Predict => "predict",
+        }
+    }
+
+    /// Whether the policy gives its mean action.
+    pub fn is_deterministic(self) -> bool {
+        self == EvalActions::Deterministic
+    }
+}
+
 /// Runs one episode on every copy of `env` (reset with `seed`), acting as `how` says, and
 /// returns the rows, copy order.
 pub fn evaluate<E: EpisodeEnv + ?Sized>(

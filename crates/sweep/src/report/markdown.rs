@@ -101,11 +101,18 @@ fn training_table(report: &Report, table: Table, out: &mut String) {
 
 fn prediction_table(report: &Report, table: Table, out: &mut String) {
     out.push_str(
-        "| Robot | group | actor | n | success rate | mean reward | mean episode length | mean abs. position error [m] |\n\
+        "| Robot | group | policy | n | success rate | mean reward | mean episode length | mean abs. position error [m] |\n\
          |---|---|---|---|---|---|---|---|\n",
     );
     for g in rows_of(report, table) {
-        for (prefix, actor) in [("predict", "trained"), ("predict_target", "target")] {
+        let delivered = match crate::report::runs::delivered_prediction(&g.group.row.algorithm) {
+            crate::state::Prediction::MeanAction => "delivered: mean action",
+            _ => "delivered: target actor",
+        };
+        for (prefix, actor) in [
+            ("predict", "thesis's way: trained actor"),
+            ("predict_delivered", delivered),
+        ] {
             let Some(n) = g.figure(&format!("{prefix}.success")).map(|f| f.estimate.n) else {
                 continue;
             };
@@ -137,9 +144,12 @@ pub fn report_md(report: &Report, command: &str) -> String {
          Runs that never reached the criterion count with their length for the first step \
          (censored, marked ≥; `reached` shows how many did) and are left out of the figures \
          defined from the criterion on. Training figures come from `summary.json` and \
-         `progress.csv`; prediction figures from `eval_prediction.txt` (trained actor) and \
-         `eval_prediction_target.txt` (target actor): 100 targets, seed 12345, sums over the \
-         successes divided by 100 as the thesis. Wall time is this project's machine against \
+         `progress.csv`; prediction figures of two policies: the thesis's way \
+         (`eval_prediction.txt`: the trained actor, acting as SB3's `predict` default, so SAC \
+         samples) and the policy the run delivers, which `armgym eval` tests by default \
+         (DDPG's and TD3's Polyak-averaged target actor, `eval_prediction_target.txt`; SAC's \
+         mean action, `eval_prediction_deterministic.txt`): 100 targets, seed 12345, sums over \
+         the successes divided by 100 as the thesis. Wall time is this project's machine against \
          the thesis's. Full statistics (median, mean) are in the per-group section and \
          report.csv.\n\n",
         report.groups.len()

@@ -61,8 +61,9 @@ pub const TRAINING: [Metric; 9] = [
     m("steps_per_s", "steps per second", Better::Higher, 0),
 ];
 
-/// The prediction-test metrics of one actor; `predict.` (trained actor) or `predict_target.`
-/// prefixes them in report.csv.
+/// The prediction-test metrics of one policy; `predict.` (the thesis's way: the trained actor,
+/// SAC sampling) or `predict_delivered.` (the delivered policy: DDPG's/TD3's target actor,
+/// SAC's mean action) prefixes them in report.csv.
 pub const PREDICTION: [Metric; 4] = [
     m("success", "success rate", Better::Higher, 2),
     m("reward", "mean reward", Better::Higher, 3),

@@ -171,7 +171,7 @@ pub fn group_runs(runs: Vec<RunRecord>) -> Vec<Group> {
 /// Every metric key a report gives, with its metric.
 pub fn metric_keys() -> Vec<(String, Metric)> {
     let mut out: Vec<(String, Metric)> = TRAINING.iter().map(|m| (m.key.to_string(), *m)).collect();
-    for prefix in ["predict", "predict_target"] {
+    for prefix in ["predict", "predict_delivered"] {
         for m in PREDICTION {
             out.push((format!("{prefix}.{}", m.key), m));
         }

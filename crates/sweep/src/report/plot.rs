@@ -78,14 +78,14 @@ fn table_metrics(table: Table) -> Vec<(&'static str, &'static str)> {
         vec![
             (
                 "predict.position_error",
-                "position error [m], trained actor",
+                "position error [m], the thesis's way",
             ),
             (
-                "predict_target.position_error",
-                "position error [m], target actor",
+                "predict_delivered.position_error",
+                "position error [m], delivered policy",
             ),
-            ("predict.reward", "mean reward, trained actor"),
-            ("predict.length", "episode length, trained actor"),
+            ("predict.reward", "mean reward, the thesis's way"),
+            ("predict.length", "episode length, the thesis's way"),
         ]
     } else {
         vec![

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use crate::error::{io_err, Result, SweepError};
 use crate::report::metric::{prediction_json_key, PREDICTION};
 use crate::report::thesis::RowKey;
-use crate::state::{self, PREDICTION_FILE, PREDICTION_TARGET_FILE};
+use crate::state::{self, Prediction, PREDICTION_FILE};
 
 /// One value of a run; `censored` when the run never reached the criterion and the value is
 /// the run's length (a lower bound on the first step at the criterion).
@@ -52,7 +52,7 @@ pub struct RunRecord {
     /// The algorithm as the thesis names it (`TD3 + HER`).
     pub algorithm: String,
     /// Its metrics by key (missing: not defined for this run, e.g. the reward from the
-    /// criterion on when it never reached it, or the target actor of SAC).
+    /// criterion on when it never reached it, or a delivered policy not yet tested).
     pub values: BTreeMap<String, Value>,
     /// Its learning curve.
     pub curve: Vec<CurvePoint>,
@@ -184,13 +184,16 @@ pub fn read_run(dir: &Path) -> Result<std::result::Result<RunRecord, String>> {
             }
         )));
     };
-    let Some(online) = state::read_prediction(&dir.join(PREDICTION_FILE), "online") else {
+    let Some(online) = state::read_prediction(&dir.join(PREDICTION_FILE), Prediction::Thesis)
+    else {
         return Ok(Err(format!(
-            "{PREDICTION_FILE} missing or incomplete (100 targets, seed {})",
+            "{PREDICTION_FILE} missing or incomplete (100 targets, seed {}, the trained actor \
+             as SB3's predict)",
             state::PREDICTION_SEED
         )));
     };
-    let target = state::read_prediction(&dir.join(PREDICTION_TARGET_FILE), "target");
+    let delivered = delivered_prediction(&algorithm);
+    let delivered = state::read_prediction(&dir.join(delivered.file()), delivered);
     // The group key: the configuration without what does not change a run's numbers.
     for (s, k) in NOT_IN_GROUP {
         if let Some(t) = doc.get_mut(s).and_then(toml::Value::as_table_mut) {
@@ -241,7 +244,7 @@ pub fn read_run(dir: &Path) -> Result<std::result::Result<RunRecord, String>> {
     put("steps_per_s", Some(summary.steps_per_s), false);
     for (prefix, p) in [
         ("predict", Some(&online)),
-        ("predict_target", target.as_ref()),
+        ("predict_delivered", delivered.as_ref()),
     ] {
         let Some(p) = p else { continue };
         for m in PREDICTION {
@@ -273,6 +276,16 @@ pub fn read_run(dir: &Path) -> Result<std::result::Result<RunRecord, String>> {
         values,
         curve,
     }))
+}
+
+/// The prediction test of the policy a run of `algorithm` (lower case) delivers: SAC's mean
+/// action, DDPG's and TD3's target actor.
+pub fn delivered_prediction(algorithm: &str) -> Prediction {
+    if algorithm == "sac" {
+        Prediction::MeanAction
+    } else {
+        Prediction::TargetActor
+    }
 }
 
 /// The learning curve of a `progress.csv` (header names looked up; incomplete rows skipped).
