@@ -121,6 +121,11 @@ fn prediction(dir: &Path, file: &str) -> serde_json::Value {
     v
 }
 
+/// A file's modification time.
+fn modified(p: &Path) -> SystemTime {
+    std::fs::metadata(p).unwrap().modified().unwrap()
+}
+
 fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
 }
@@ -361,10 +366,7 @@ fn damaged_run_directories_are_resumed_or_restarted_and_never_reported() {
     assert_same_run(&r, &d);
 
     // 2. A prediction file cut in half: only the prediction test runs again.
-    let trained_at = std::fs::metadata(d.join("summary.json"))
-        .unwrap()
-        .modified()
-        .unwrap();
+    let trained_at = modified(&d.join("summary.json"));
     half(&d.join("eval_prediction.txt"));
     report("half prediction");
     let o = sweep(&file, &[]);
@@ -374,10 +376,7 @@ fn damaged_run_directories_are_resumed_or_restarted_and_never_reported() {
         text(&o)
     );
     assert_eq!(
-        std::fs::metadata(d.join("summary.json"))
-            .unwrap()
-            .modified()
-            .unwrap(),
+        modified(&d.join("summary.json")),
         trained_at,
         "the run was trained again"
     );
@@ -631,10 +630,7 @@ fn a_sac_run_is_tested_the_thesis_s_way_and_as_delivered() {
 
     // Without the delivered test the run is trained, not done: the next sweep runs that test
     // alone and writes the same file.
-    let trained_at = std::fs::metadata(d.join("summary.json"))
-        .unwrap()
-        .modified()
-        .unwrap();
+    let trained_at = modified(&d.join("summary.json"));
     std::fs::remove_file(d.join("eval_prediction_deterministic.txt")).unwrap();
     let st = sweep(&file, &["--status"]);
     assert!(!text(&st).contains("done 1"), "{}", text(&st));
@@ -642,10 +638,7 @@ fn a_sac_run_is_tested_the_thesis_s_way_and_as_delivered() {
     assert!(o.status.success(), "{}", text(&o));
     assert_eq!(prediction(&d, "eval_prediction_deterministic.txt"), mean);
     assert_eq!(
-        std::fs::metadata(d.join("summary.json"))
-            .unwrap()
-            .modified()
-            .unwrap(),
+        modified(&d.join("summary.json")),
         trained_at,
         "the run was trained again"
     );
