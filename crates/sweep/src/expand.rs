@@ -54,12 +54,10 @@ impl Run {
     /// (DDPG's/TD3's target actor, SAC's mean action).
     pub fn predictions(&self) -> [crate::state::Prediction; 2] {
         use crate::state::Prediction;
-        let delivered = if self.has_target_actor() {
-            Prediction::TargetActor
-        } else {
-            Prediction::MeanAction
-        };
-        [Prediction::Thesis, delivered]
+        [
+            Prediction::Thesis,
+            Prediction::delivered(self.has_target_actor()),
+        ]
     }
 
     /// `experiment/variant/seedS`, the run's name in messages.

@@ -34,6 +34,16 @@ pub enum Prediction {
 }
 
 impl Prediction {
+    /// The delivered policy's test: the target actor where the agent keeps one (DDPG, TD3),
+    /// else the mean action (SAC).
+    pub fn delivered(has_target_actor: bool) -> Prediction {
+        if has_target_actor {
+            Prediction::TargetActor
+        } else {
+            Prediction::MeanAction
+        }
+    }
+
     /// The file in the run directory.
     pub fn file(self) -> &'static str {
         match self {

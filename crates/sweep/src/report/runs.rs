@@ -281,11 +281,7 @@ pub fn read_run(dir: &Path) -> Result<std::result::Result<RunRecord, String>> {
 /// The prediction test of the policy a run of `algorithm` (lower case) delivers: SAC's mean
 /// action, DDPG's and TD3's target actor.
 pub fn delivered_prediction(algorithm: &str) -> Prediction {
-    if algorithm == "sac" {
-        Prediction::MeanAction
-    } else {
-        Prediction::TargetActor
-    }
+    Prediction::delivered(algorithm != "sac")
 }
 
 /// The learning curve of a `progress.csv` (header names looked up; incomplete rows skipped).
