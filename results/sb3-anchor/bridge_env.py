@@ -53,3 +53,22 @@ def published(seed):
                 policy_kwargs={"net_arch": [256, 256, 256]},
                 train_freq=(1, "episode"), gradient_steps=-1,
                 action_noise=NormalActionNoise(np.zeros(3), 0.1 * np.ones(3)), seed=seed, device="cpu")
+
+
+def prediction_test(act, experiment, server=SERVER, n=100, seed=12345):
+    """THESIS_CODE.md §2.3's prediction test of a policy `act(obs) -> action`: `n` episodes on
+    targets drawn by a fresh environment of `experiment` seeded `seed`; the success rate, and the
+    mean reward, length and final distance summed over the successful episodes, divided by `n`."""
+    env = Bridge(server, seed, experiment)
+    succ = rew = length = ape = 0.0
+    for _ in range(n):
+        obs, _ = env.reset()
+        total, steps, done = 0.0, 0, False
+        while not done:
+            obs, r, term, trunc, info = env.step(act(obs))
+            total += r; steps += 1; done = term or trunc
+        if info["is_success"]:
+            succ += 1; rew += total; length += steps
+            ape += float(np.linalg.norm(obs["achieved_goal"] - obs["desired_goal"]))
+    return {"success_rate": succ / n, "mean_reward": rew / n, "mean_episode_length": length / n,
+            "mean_abs_position_error": ape / n}

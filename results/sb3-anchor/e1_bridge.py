@@ -22,25 +22,9 @@ from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.logger import configure
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bridge_env import Bridge, SERVER, published
+from bridge_env import Bridge, SERVER, published, prediction_test
 
 EXPERIMENT = "experiments/ur3_e1_td3.toml"
-
-
-def prediction_test(act, server, n=100, seed=12345):
-    env = Bridge(server, seed, EXPERIMENT)
-    succ = rew = length = ape = 0.0
-    for _ in range(n):
-        obs, _ = env.reset()
-        total, steps, done = 0.0, 0, False
-        while not done:
-            obs, r, term, trunc, info = env.step(act(obs))
-            total += r; steps += 1; done = term or trunc
-        if info["is_success"]:
-            succ += 1; rew += total; length += steps
-            ape += float(np.linalg.norm(obs["achieved_goal"] - obs["desired_goal"]))
-    return {"success_rate": succ / n, "mean_reward": rew / n, "mean_episode_length": length / n,
-            "mean_abs_position_error": ape / n}
 
 
 seed, steps, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
@@ -63,7 +47,7 @@ def target_actor(obs):
         return model.actor_target(t).cpu().numpy()[0]
 
 
-trained = prediction_test(lambda o: model.predict(o, deterministic=True)[0], server)
-target = prediction_test(target_actor, server)
+trained = prediction_test(lambda o: model.predict(o, deterministic=True)[0], EXPERIMENT, server)
+target = prediction_test(target_actor, EXPERIMENT, server)
 print(json.dumps({"seed": seed, "first": first, "wall_s": round(wall), "final": rows[-1]["rollout/success_rate"],
                   "trained": trained, "target": target}), flush=True)

@@ -27,7 +27,7 @@ from stable_baselines3.common.noise import NormalActionNoise
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "sb3-anchor"))
-from bridge_env import Bridge, SERVER
+from bridge_env import Bridge, SERVER, prediction_test
 
 EXPERIMENT = "experiments/ur3_e1_sac.toml"
 CRITERION = 0.98
@@ -48,22 +48,6 @@ def training_metrics(rows):
     return out
 
 
-def prediction_test(act, n=100, seed=12345):
-    env = Bridge(SERVER, seed, EXPERIMENT)
-    succ = rew = length = ape = 0.0
-    for _ in range(n):
-        obs, _ = env.reset()
-        total, steps, done = 0.0, 0, False
-        while not done:
-            obs, r, term, trunc, info = env.step(act(obs))
-            total += r; steps += 1; done = term or trunc
-        if info["is_success"]:
-            succ += 1; rew += total; length += steps
-            ape += float(np.linalg.norm(obs["achieved_goal"] - obs["desired_goal"]))
-    return {"success_rate": succ / n, "mean_reward": rew / n, "mean_episode_length": length / n,
-            "mean_abs_position_error": ape / n}
-
-
 seed, steps, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
 os.makedirs(out, exist_ok=True)
 env = Monitor(Bridge(SERVER, seed, EXPERIMENT))
@@ -76,8 +60,8 @@ t0 = time.time()
 model.learn(total_timesteps=steps, log_interval=10)
 wall = time.time() - t0
 metrics = training_metrics(list(csv.DictReader(open(os.path.join(out, "progress.csv")))))
-sampled = prediction_test(lambda o: model.predict(o, deterministic=False)[0])
-mean_action = prediction_test(lambda o: model.predict(o, deterministic=True)[0])
+sampled = prediction_test(lambda o: model.predict(o, deterministic=False)[0], EXPERIMENT)
+mean_action = prediction_test(lambda o: model.predict(o, deterministic=True)[0], EXPERIMENT)
 result = {"lib": "sb3-2.2.1", "algo": "sac", "experiment": EXPERIMENT, "seed": seed, "steps": steps,
           "wall_s": round(wall), "training": metrics, "prediction_sampled": sampled,
           "prediction_mean_action": mean_action}
