@@ -8,8 +8,9 @@
 //!   policy's mean action by default, or with `--sample` as the thesis's scripts did, through
 //!   SB3's `predict` with its default `deterministic=False` ([`armgym_rl::Agent::act_predict`]:
 //!   a SAC policy samples, without exploration noise). DDPG and TD3 are deterministic either
-//!   way; by default (`--actor auto`, as in `armgym eval`) their Polyak-averaged target actor
-//!   acts, SAC's only actor for SAC; `--actor online` makes the trained actor act (the thesis).
+//!   way; by default (`--actor auto`, as in `armgym eval`) the Polyak-averaged actor acts
+//!   (DDPG's and TD3's target actor, SAC's averaged actor; a SAC run from before SAC kept one:
+//!   its trained actor); `--actor online` makes the trained actor act (the thesis).
 //! * Target: `--target x,y,z` (m); `--target random`, the first target of
 //!   `armgym eval --seed S` (environment 0 of a batch seeded with S); without it, the thesis's
 //!   static target, Target-box centre + (size_x/4, −size_y/4, 0). A target outside the task's
@@ -62,8 +63,8 @@ pub struct PredictArgs {
     /// How the policy acts: its mean action, or with `--sample` as the thesis (SAC samples).
     #[command(flatten)]
     pub actions: crate::actions_arg::ActionsArg,
-    /// Which actor acts: `auto` (the run's policy: DDPG/TD3's Polyak-averaged target actor,
-    /// SAC's only actor), `online` (the trained actor, as the thesis) or `target`.
+    /// Which actor acts: `auto` (the run's policy: the Polyak-averaged actor, DDPG/TD3's target
+    /// actor or SAC's averaged one), `online` (the trained actor, as the thesis) or `target`.
     #[arg(long, value_enum, default_value_t = crate::train_cmd::ActorArg::Auto)]
     pub actor: crate::train_cmd::ActorArg,
 }

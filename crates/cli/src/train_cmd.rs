@@ -231,13 +231,14 @@ pub fn run(args: &TrainArgs, out: &mut dyn Write) -> anyhow::Result<()> {
 /// `--actor`: which of a trained agent's actors acts.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum ActorArg {
-    /// The actor the run delivers: DDPG's/TD3's target actor, SAC's only (online) actor; a
-    /// DDPG/TD3 policy folder from before target actors were kept acts with its trained actor.
+    /// The actor the run delivers: the Polyak-averaged actor (DDPG's/TD3's target actor, SAC's
+    /// averaged actor); a policy folder from before it was kept acts with its trained actor.
     #[default]
     Auto,
     /// The trained actor, as SB3's `predict` and the thesis's prediction tests.
     Online,
-    /// DDPG/TD3's target actor: the Polyak average of the trained actor's recent weights.
+    /// The Polyak average of the trained actor's recent weights: DDPG/TD3's target actor,
+    /// SAC's averaged actor (`agent.actor_average_tau`).
     Target,
 }
 
@@ -266,7 +267,7 @@ pub fn load(
         run::load_policy_run(run_dir, actor.weights()).map_err(run_error)?;
     if actor == ActorArg::Auto {
         let why = match (acting, agent.has_target_actor()) {
-            (armgym_rl::ActorWeights::Target, _) => "its Polyak-averaged target actor",
+            (armgym_rl::ActorWeights::Target, _) => "its Polyak-averaged actor",
             (_, true) => "its trained actor: the policy folder has no actor_target.bpk",
             (_, false) => "its only actor",
         };

@@ -548,10 +548,13 @@ fn runs_that_stop_at_their_criterion_are_done() {
     assert!(text(&status).contains("done 4"), "{}", text(&status));
 }
 
-/// A SAC run of a sweep ends with two prediction tests: the thesis's way (the trained actor
-/// sampling, as SB3's `predict` default) and the policy it delivers (its mean action), which is
-/// bit for bit what `armgym eval` gives without options; the report puts both in the
-/// prediction tables and a run without the second is trained, not done.
+/// A SAC run of a sweep ends with three prediction tests: the thesis's way (the trained actor
+/// sampling, as SB3's `predict` default), the policy it delivers (its Polyak-averaged actor's
+/// mean action), which is bit for bit what `armgym eval` gives without options, and the
+/// trained actor's mean action; the report puts the first two in the prediction tables, and a
+/// run without the delivered test is trained, not done. A run whose policy folder has no
+/// averaged actor (trained before SAC kept one) delivers, and is reported with, its trained
+/// actor's mean action.
 #[test]
 fn a_sac_run_is_tested_the_thesis_s_way_and_as_delivered() {
     let b = base("sac");
@@ -575,6 +578,7 @@ fn a_sac_run_is_tested_the_thesis_s_way_and_as_delivered() {
     assert!(o.status.success(), "{}", text(&o));
     let d = run_dirs(&out).pop().expect("a run directory");
     let thesis = prediction(&d, "eval_prediction.txt");
+    let averaged = prediction(&d, "eval_prediction_target.txt");
     let mean = prediction(&d, "eval_prediction_deterministic.txt");
     assert_eq!(thesis["algorithm"], "SAC");
     assert_eq!(
@@ -582,61 +586,69 @@ fn a_sac_run_is_tested_the_thesis_s_way_and_as_delivered() {
         (&"online".into(), &"predict".into())
     );
     assert_eq!(
+        (&averaged["actor"], &averaged["actions"]),
+        (&"target".into(), &"deterministic".into())
+    );
+    assert_eq!(
         (&mean["actor"], &mean["actions"]),
         (&"online".into(), &"deterministic".into())
     );
-    assert!(!d.join("eval_prediction_target.txt").exists());
-    // Sampling and the mean action act differently, so the comparisons below can fail.
-    assert_ne!(
-        thesis["mean_reward_all"], mean["mean_reward_all"],
-        "{thesis}\n{mean}"
-    );
+    // Three policies that act differently, so the comparisons below can fail.
+    for (a, b) in [(&thesis, &mean), (&averaged, &mean)] {
+        assert_ne!(a["mean_reward_all"], b["mean_reward_all"], "{a}\n{b}");
+    }
     // The delivered test is `armgym eval`'s default.
     let dir_s = d.display().to_string();
-    let e = armgym()
-        .args(["eval", &dir_s, "--targets", "100", "--seed", "12345"])
-        .output()
-        .unwrap();
-    assert!(e.status.success(), "{}", text(&e));
-    let mut default: serde_json::Value = serde_json::Deserializer::from_slice(&e.stdout)
-        .into_iter()
-        .next()
-        .unwrap()
-        .unwrap();
-    default.as_object_mut().unwrap().remove("run_dir");
-    assert_eq!(default, mean);
+    let eval_default = || {
+        let e = armgym()
+            .args(["eval", &dir_s, "--targets", "100", "--seed", "12345"])
+            .output()
+            .unwrap();
+        assert!(e.status.success(), "{}", text(&e));
+        let mut v: serde_json::Value = serde_json::Deserializer::from_slice(&e.stdout)
+            .into_iter()
+            .next()
+            .unwrap()
+            .unwrap();
+        v.as_object_mut().unwrap().remove("run_dir");
+        v
+    };
+    assert_eq!(eval_default(), averaged);
 
     // The report: both policies, the delivered one named.
-    let rep = b.join("report");
-    let o = armgym()
-        .args(["report", &out.display().to_string()])
-        .args(["--out", &rep.display().to_string()])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", text(&o));
-    let runs = std::fs::read_to_string(rep.join("runs.csv")).unwrap();
-    for (key, json) in [
-        ("predict.position_error", &thesis),
-        ("predict_delivered.position_error", &mean),
-    ] {
-        let row = runs
-            .lines()
-            .find(|l| l.contains(&format!(",{key},")))
-            .unwrap_or_else(|| panic!("no {key} in\n{runs}"));
-        let v: f64 = row.split(',').nth_back(1).unwrap().parse().unwrap();
-        let want = json["mean_abs_position_error"].as_f64().unwrap();
-        assert!((v - want).abs() < 1e-12, "{key}: {v} against {want}");
-    }
+    let report = |delivered: &serde_json::Value| {
+        let rep = b.join("report");
+        let o = armgym()
+            .args(["report", &out.display().to_string()])
+            .args(["--out", &rep.display().to_string()])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", text(&o));
+        let runs = std::fs::read_to_string(rep.join("runs.csv")).unwrap();
+        for (key, json) in [
+            ("predict.position_error", &thesis),
+            ("predict_delivered.position_error", delivered),
+        ] {
+            let row = runs
+                .lines()
+                .find(|l| l.contains(&format!(",{key},")))
+                .unwrap_or_else(|| panic!("no {key} in\n{runs}"));
+            let v: f64 = row.split(',').nth_back(1).unwrap().parse().unwrap();
+            let want = json["mean_abs_position_error"].as_f64().unwrap();
+            assert!((v - want).abs() < 1e-12, "{key}: {v} against {want}");
+        }
+    };
+    report(&averaged);
 
     // Without the delivered test the run is trained, not done: the next sweep runs that test
     // alone and writes the same file.
     let trained_at = modified(&d.join("summary.json"));
-    std::fs::remove_file(d.join("eval_prediction_deterministic.txt")).unwrap();
+    std::fs::remove_file(d.join("eval_prediction_target.txt")).unwrap();
     let st = sweep(&file, &["--status"]);
     assert!(!text(&st).contains("done 1"), "{}", text(&st));
     let o = sweep(&file, &[]);
     assert!(o.status.success(), "{}", text(&o));
-    assert_eq!(prediction(&d, "eval_prediction_deterministic.txt"), mean);
+    assert_eq!(prediction(&d, "eval_prediction_target.txt"), averaged);
     assert_eq!(
         modified(&d.join("summary.json")),
         trained_at,
@@ -644,5 +656,21 @@ fn a_sac_run_is_tested_the_thesis_s_way_and_as_delivered() {
     );
     let st = sweep(&file, &["--status"]);
     assert!(text(&st).contains("1 runs: done 1"), "{}", text(&st));
+
+    // A run trained before SAC kept an averaged actor (no `actor_target.bpk` in its policy
+    // folder or checkpoint): done with the mean action as delivered, which `armgym eval` acts
+    // with by default and the report shows.
+    std::fs::remove_file(d.join("policy/actor_target.bpk")).unwrap();
+    for c in std::fs::read_dir(d.join("checkpoints"))
+        .into_iter()
+        .flatten()
+    {
+        let _ = std::fs::remove_file(c.unwrap().path().join("agent/actor_target.bpk"));
+    }
+    std::fs::remove_file(d.join("eval_prediction_target.txt")).unwrap();
+    let st = sweep(&file, &["--status"]);
+    assert!(text(&st).contains("1 runs: done 1"), "{}", text(&st));
+    assert_eq!(eval_default(), mean);
+    report(&mean);
     let _ = std::fs::remove_dir_all(&b);
 }

@@ -116,6 +116,8 @@ def test_sac_acts_with_its_mean_action_by_default_and_samples_on_request(tiny_sa
     cli = json_head(armgym_cli("eval", tiny_sac_run, "--targets", targets, "--seed", seed))
     assert cli["algorithm"] == "SAC" and cli["actions"] == "deterministic"
     policy = armgym.load_policy(tiny_sac_run)
+    # Both default to the delivered policy: the averaged actor's mean action.
+    assert cli["actor"] == "target" and policy.actor == "target"
     # `predict`'s default is `armgym eval`'s: the mean action, reproduced to 1e-6.
     mine = python_eval(policy, targets, seed)
     for key, value in mine.items():

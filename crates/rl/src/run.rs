@@ -265,10 +265,11 @@ fn train_on_this_thread(
 ///
 /// # Errors
 /// A message naming what is missing or invalid (a policy folder from before target actors were
-/// kept has no `actor_target.bpk`; SAC has no target actor).
+/// kept has no `actor_target.bpk`; SAC with `actor_average_tau = 0` has no target actor).
 ///
 /// The actor is always chosen here; [`load_policy_run`] loads the one the run delivers
-/// (DDPG's/TD3's target actor, SAC's only actor) when the caller has no preference.
+/// (the Polyak-averaged actor: DDPG's/TD3's target actor, SAC's averaged actor) when the
+/// caller has no preference.
 pub fn load_run(
     run_dir: &Path,
     actor: ActorWeights,
@@ -284,7 +285,8 @@ pub fn load_run(
     let mut agent = build_agent(&resolved, &env).map_err(|e| RunError::Config(e.to_string()))?;
     if actor == ActorWeights::Target && !agent.has_target_actor() {
         return Err(RunError::Config(format!(
-            "{}: {} keeps no target actor (only target critics): evaluate its online actor",
+            "{}: {} keeps no target actor (only target critics; SAC with \
+             agent.actor_average_tau = 0): evaluate its online actor",
             run_dir.display(),
             agent.name()
         )));
@@ -325,8 +327,8 @@ pub fn load_run(
 
 /// Loads a run's agent as [`load_run`] does, with `actor` acting, or without one (`None`) the
 /// actor the run delivers ([`ActorWeights::delivered`]: DDPG's and TD3's target actor, SAC's
-/// only actor); returns which actor acts. A DDPG/TD3 run whose checkpoint or policy folder
-/// predates target actors (no `actor_target.bpk`) delivers its trained actor, and the returned
+/// averaged actor); returns which actor acts. A run whose checkpoint or policy folder predates
+/// the averaged actor (no `actor_target.bpk`) delivers its trained actor, and the returned
 /// [`ActorWeights::Online`] says so; an explicit `Some(actor)` is exactly [`load_run`].
 ///
 /// # Errors

@@ -379,16 +379,13 @@ fn a_run_resumed_from_a_checkpoint_with_its_buffer_is_the_uninterrupted_run() {
             let mut acts = Vec::new();
             for dir in [&whole, &cut] {
                 let mut a = run::build_agent(&full, &env).unwrap();
-                if a.load_policy(&dir.join(policy), which).is_err() {
-                    continue; // SAC has no target actor
-                }
+                // Every agent keeps a Polyak-averaged actor (SAC: `actor_average_tau`).
+                a.load_policy(&dir.join(policy), which).unwrap();
                 let mut out = vec![0.0; 15];
                 a.act(&obs, true, &mut out).unwrap();
                 acts.push(out);
             }
-            if acts.len() == 2 {
-                assert_eq!(acts[0], acts[1], "{name}: {which:?}");
-            }
+            assert_eq!(acts[0], acts[1], "{name}: {which:?}");
         }
         let _ = std::fs::remove_dir_all(&base);
     }

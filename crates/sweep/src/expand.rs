@@ -42,22 +42,41 @@ impl Run {
         self.resolved.run.training.stop_at_criterion
     }
 
-    /// Whether the agent keeps a target actor (DDPG, TD3), which it delivers as its policy.
+    /// Whether the agent keeps a Polyak-averaged actor, which it delivers as its policy: DDPG
+    /// and TD3 always (their target actor), SAC with `actor_average_tau` above 0 — unless the
+    /// run's policy folder is there without `actor_target.bpk` (trained before SAC kept one).
     pub fn has_target_actor(&self) -> bool {
-        !matches!(
-            self.resolved.run.algorithm,
-            armgym_rl::schema::AlgorithmConfig::Sac(_)
-        )
+        match &self.resolved.run.algorithm {
+            armgym_rl::schema::AlgorithmConfig::Sac(c) => {
+                let policy = self.dir.join("policy");
+                let trained = policy
+                    .join(armgym_rl::ActorWeights::Online.file())
+                    .is_file();
+                let averaged = policy
+                    .join(armgym_rl::ActorWeights::Target.file())
+                    .is_file();
+                c.actor_average_tau > 0.0 && (averaged || !trained)
+            }
+            _ => true,
+        }
     }
 
     /// The prediction tests the run ends with: the thesis's way, then the delivered policy
-    /// (DDPG's/TD3's target actor, SAC's mean action).
-    pub fn predictions(&self) -> [crate::state::Prediction; 2] {
+    /// (the averaged actor: DDPG's/TD3's target actor, SAC's averaged actor; SAC without one:
+    /// its mean action), and for SAC with an averaged actor also the trained actor's mean
+    /// action (what SAC delivered before, for comparison).
+    pub fn predictions(&self) -> Vec<crate::state::Prediction> {
         use crate::state::Prediction;
-        [
-            Prediction::Thesis,
-            Prediction::delivered(self.has_target_actor()),
-        ]
+        let delivered = Prediction::delivered(self.has_target_actor());
+        let mut tests = vec![Prediction::Thesis, delivered];
+        let sac = matches!(
+            self.resolved.run.algorithm,
+            armgym_rl::schema::AlgorithmConfig::Sac(_)
+        );
+        if sac && delivered == Prediction::TargetActor {
+            tests.push(Prediction::MeanAction);
+        }
+        tests
     }
 
     /// `experiment/variant/seedS`, the run's name in messages.

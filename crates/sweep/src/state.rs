@@ -27,15 +27,18 @@ pub enum Prediction {
     /// As the thesis tested: the trained actor, acting as SB3's `predict` default (SAC samples;
     /// DDPG and TD3 are deterministic either way).
     Thesis,
-    /// DDPG's and TD3's delivered policy: the Polyak-averaged target actor.
+    /// The delivered policy of an agent that keeps a Polyak-averaged actor: DDPG's and TD3's
+    /// target actor, SAC's averaged actor (`actor_average_tau`), acting deterministically
+    /// (SAC: the averaged actor's mean action).
     TargetActor,
-    /// SAC's delivered policy: its mean action.
+    /// The trained SAC actor's mean action: what a SAC run without an averaged actor (one from
+    /// before them, or `actor_average_tau = 0`) delivers.
     MeanAction,
 }
 
 impl Prediction {
-    /// The delivered policy's test: the target actor where the agent keeps one (DDPG, TD3),
-    /// else the mean action (SAC).
+    /// The delivered policy's test: the averaged actor where the agent keeps one (DDPG, TD3,
+    /// SAC with `actor_average_tau` above 0), else the trained actor's mean action (SAC).
     pub fn delivered(has_target_actor: bool) -> Prediction {
         if has_target_actor {
             Prediction::TargetActor

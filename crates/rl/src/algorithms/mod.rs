@@ -107,11 +107,12 @@ pub trait OffPolicyAlgorithm: Agent {
     ///
     /// # Errors
     /// A missing or mismatched file (naming it); [`ActorWeights::Target`] for an agent without
-    /// a target actor (SAC).
+    /// a target actor (SAC with `actor_average_tau = 0`).
     fn load_policy(&mut self, dir: &Path, actor: ActorWeights) -> Result<()>;
 
-    /// Whether the agent keeps a target actor ([`ActorWeights::Target`] can act): DDPG and TD3
-    /// do, SAC does not.
+    /// Whether the agent keeps a Polyak-averaged actor ([`ActorWeights::Target`] can act):
+    /// DDPG and TD3 do (their target actor), SAC does unless `actor_average_tau = 0` (its
+    /// averaged actor, used only for acting).
     fn has_target_actor(&self) -> bool;
 
     /// Time the updates so far spent in each part (since this agent was built or loaded).

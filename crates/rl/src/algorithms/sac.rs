@@ -24,6 +24,7 @@ use crate::nets::adam::step_in_place;
 use crate::nets::gaussian::GaussianActor;
 use crate::nets::gaussian_step;
 use crate::nets::mlp::NetArch;
+use crate::nets::polyak::polyak_update;
 use crate::nets::temperature::{auto_target_entropy, EntCoef, Temperature};
 use crate::nets::tensors::{column, matrix, write_into};
 use crate::record::{load_module, load_optimizer, save_module, save_optimizer};
@@ -71,6 +72,12 @@ pub struct SacConfig {
     pub random_action_prob: f64,
     /// Observations clipped to ±this before the networks; `None`: not clipped (SB3, thesis).
     pub obs_clip: Option<f64>,
+    /// τ of the averaged actor `θ̄ ← τθ + (1 − τ)θ̄`, blended after every actor step and kept
+    /// for acting only (nothing in training reads it, so the trained networks and every loss
+    /// are SB3's): the Polyak average of the last ~1/τ actors, which smooths the updates'
+    /// noise out of the weights as DDPG's and TD3's target actor does. 0: no averaged actor
+    /// (SB3, the thesis). Default 0.005.
+    pub actor_average_tau: f64,
 }
 
 impl Default for SacConfig {
@@ -94,6 +101,7 @@ impl Default for SacConfig {
             action_noise: None,
             random_action_prob: 0.0,
             obs_clip: None,
+            actor_average_tau: 0.005,
         }
     }
 }
@@ -119,6 +127,10 @@ impl AgentConfig for SacConfig {
     fn validate_own(&self) -> Result<()> {
         require(self.target_update_interval >= 1, || {
             "target_update_interval must be at least 1".into()
+        })?;
+        let tau = self.actor_average_tau;
+        require((0.0..=1.0).contains(&tau), || {
+            format!("actor_average_tau must be in [0, 1] (0: no averaged actor), got {tau}")
         })
     }
 }
@@ -149,7 +161,8 @@ enum Alpha {
 pub struct Sac {
     config: SacConfig,
     core: AgentCore,
-    /// The squashed Gaussian actor and the critics; no target actor.
+    /// The squashed Gaussian actor and the critics; `actor_target` holds the averaged actor
+    /// (acting only) when `actor_average_tau` is above 0.
     nets: ActorCriticNets<GaussianActor>,
     alpha: Alpha,
 }
@@ -173,7 +186,7 @@ impl Sac {
             common.n_critics,
             &common.net_arch,
             common.adam_epsilon,
-            false,
+            config.actor_average_tau > 0.0,
             device,
             &mut core.rng,
         );
@@ -302,6 +315,10 @@ impl OffPolicyAlgorithm for Sac {
             gaussian_step::actor_loss_gradient(&nets.actor, &nets.critic, &b.obs, &xi, rows, alpha);
         let actor_value = finite_value(value, "SAC", "actor", step)?;
         step_in_place(&mut nets.actor_optim, lr, &mut nets.actor, grads);
+        // The averaged actor θ̄ ← τθ + (1 − τ)θ̄: read by no loss, delivered for acting.
+        if let Some(average) = nets.actor_target.take() {
+            nets.actor_target = Some(polyak_update(&nets.actor, average, c.actor_average_tau));
+        }
         let log_prob = column(&log_prob, &nets.inner);
 
         // Eq. 4.31, temperature: J(α) = −mean(log α · (log π(a|s) + H̄)); α was read before the
@@ -353,7 +370,19 @@ impl OffPolicyAlgorithm for Sac {
     }
 
     fn load(&mut self, dir: &Path) -> Result<()> {
+        // A checkpoint from before averaged actors (no `actor_target.bpk`): the average starts
+        // at the loaded actor and forgets that start as (1 − τ)ⁿ (e⁻⁵⁰ after 10 000 updates
+        // at τ = 0.005).
+        let average = self.nets.actor_target.take();
         self.nets.load(dir)?;
+        if let Some(average) = average {
+            let file = dir.join(ActorWeights::Target.file());
+            self.nets.actor_target = Some(if file.is_file() {
+                load_module(average, &file)?
+            } else {
+                self.nets.actor.valid()
+            });
+        }
         if let Alpha::Learned {
             temperature,
             optimizer,
@@ -375,7 +404,7 @@ impl OffPolicyAlgorithm for Sac {
     }
 
     fn has_target_actor(&self) -> bool {
-        false
+        self.nets.actor_target.is_some()
     }
 }
 
@@ -426,19 +455,37 @@ mod tests {
     /// SB3's `predict` default samples from the squashed Gaussian (THESIS_CODE §2.3): actions
     /// vary from call to call around the mean action and ignore the collection-time random
     /// actions (here every collected action would be uniform).
+    /// Every float parameter of a module, in traversal order.
+    fn flat<M: Module>(module: &M) -> Vec<f32> {
+        struct Flat(Vec<f32>);
+        impl burn::module::ModuleVisitor for Flat {
+            fn visit_float<const D: usize>(
+                &mut self,
+                param: &burn::module::Param<burn::tensor::Tensor<D>>,
+            ) {
+                self.0
+                    .extend(crate::nets::tensors::to_vec(param.val().inner()));
+            }
+        }
+        let mut f = Flat(Vec::new());
+        module.visit(&mut f);
+        f.0
+    }
+
+    fn averaged(tau: f64) -> Sac {
+        let config = SacConfig {
+            net_arch: NetArch::relu(&[8, 8]),
+            learning_rate: 1e-2,
+            actor_average_tau: tau,
+            ..SacConfig::default()
+        };
+        Sac::new(config, 3, 2, 5, &Device::flex()).expect("valid")
+    }
+
     #[test]
-    fn has_no_target_actor_to_load() {
-        let mut agent = Sac::new(
-            SacConfig {
-                net_arch: NetArch::relu(&[8, 8]),
-                ..SacConfig::default()
-            },
-            3,
-            2,
-            5,
-            &Device::flex(),
-        )
-        .expect("valid");
+    fn without_an_averaged_actor_there_is_no_target_actor_to_load() {
+        let mut agent = averaged(0.0);
+        assert!(!agent.has_target_actor());
         let dir = std::env::temp_dir().join(format!("armgym-sac-policy-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         agent.save_policy(&dir).unwrap();
@@ -447,6 +494,97 @@ mod tests {
         let e = agent.load_policy(&dir, ActorWeights::Target).unwrap_err();
         assert!(e.to_string().contains("no target actor"), "{e}");
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// The averaged actor is the recurrence θ̄ₖ = τθₖ + (1 − τ)θ̄ₖ₋₁ from θ̄₀ = θ₀ over the
+    /// actors after each update, recomputed here in f64 from the online weights; and it
+    /// changes nothing in training: every loss equals an agent's without it, bit for bit.
+    #[test]
+    fn averaged_actor_is_the_polyak_recurrence_and_leaves_training_unchanged() {
+        let b = batch();
+        let tau = 0.2;
+        let mut with = averaged(tau);
+        let mut without = averaged(0.0);
+        assert!(with.has_target_actor());
+        let mut expected: Vec<f64> = flat(&with.nets.actor).into_iter().map(f64::from).collect();
+        for _ in 0..12 {
+            assert_eq!(with.update(&b).unwrap(), without.update(&b).unwrap());
+            for (e, &o) in expected.iter_mut().zip(&flat(&with.nets.actor)) {
+                *e = tau * f64::from(o) + (1.0 - tau) * *e;
+            }
+        }
+        assert_eq!(flat(&with.nets.actor), flat(&without.nets.actor));
+        let got = flat(with.nets.actor_target.as_ref().unwrap());
+        let online = flat(&with.nets.actor);
+        assert_eq!(got.len(), expected.len());
+        let mut moved = 0;
+        for ((g, e), o) in got.iter().zip(&expected).zip(&online) {
+            assert!((f64::from(*g) - e).abs() < 1e-5, "{g} vs {e}");
+            moved += usize::from(g != o);
+        }
+        assert!(moved > got.len() / 2, "the average is the online actor");
+    }
+
+    /// The delivered policy folder holds the averaged actor; loading it as the target actor
+    /// acts with its mean action.
+    #[test]
+    fn averaged_actor_is_saved_and_acts_as_the_target_actor() {
+        let b = batch();
+        let mut agent = averaged(0.3);
+        for _ in 0..5 {
+            agent.update(&b).unwrap();
+        }
+        let dir = std::env::temp_dir().join(format!("armgym-sac-avg-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        agent.save_policy(&dir).unwrap();
+        let obs = [0.3, -0.2, 0.5, 0.1, 0.0, -0.4];
+        let mut expected = vec![0.0; 4];
+        let x = matrix(&obs, 2, 3, &agent.nets.inner);
+        write_into(
+            agent.nets.actor_target.as_ref().unwrap().deterministic(x),
+            &mut expected,
+        );
+        let mut online = vec![0.0; 4];
+        agent.act(&obs, true, &mut online).unwrap();
+        let mut fresh = averaged(0.3);
+        fresh.load_policy(&dir, ActorWeights::Target).unwrap();
+        let mut got = vec![0.0; 4];
+        fresh.act(&obs, true, &mut got).unwrap();
+        assert_eq!(got, expected);
+        assert_ne!(got, online);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// A checkpoint written without an averaged actor resumes with the average starting at
+    /// the loaded actor.
+    #[test]
+    fn checkpoint_without_averaged_actor_starts_the_average_at_the_actor() {
+        let b = batch();
+        let mut old = averaged(0.0);
+        for _ in 0..3 {
+            old.update(&b).unwrap();
+        }
+        let dir = std::env::temp_dir().join(format!("armgym-sac-old-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        old.save(&dir).unwrap();
+        let mut resumed = averaged(0.005);
+        resumed.load(&dir).unwrap();
+        let average = flat(resumed.nets.actor_target.as_ref().unwrap());
+        assert_eq!(average, flat(&old.nets.actor));
+        assert_eq!(resumed.update(&b).unwrap(), old.update(&b).unwrap());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn actor_average_tau_outside_zero_one_is_an_error() {
+        for tau in [-0.1, 1.5, f64::NAN] {
+            let config = SacConfig {
+                actor_average_tau: tau,
+                ..SacConfig::default()
+            };
+            let e = config.validate().unwrap_err().to_string();
+            assert!(e.contains("actor_average_tau"), "{tau}: {e}");
+        }
     }
 
     #[test]
@@ -524,6 +662,8 @@ mod tests {
             .map(|_| restored.update(&b).expect("finite"))
             .collect();
         assert_eq!(continued, resumed);
+        let (a, r) = (&agent.nets.actor_target, &restored.nets.actor_target);
+        assert_eq!(flat(a.as_ref().unwrap()), flat(r.as_ref().unwrap()));
         std::fs::remove_dir_all(&dir).ok();
     }
 

@@ -1,6 +1,7 @@
 //! The networks every agent keeps: an actor, `n` critics, the critics' target copy, a target
-//! actor for DDPG and TD3 (SAC has none), and one Adam optimizer per trained module; saved,
-//! loaded and Polyak-averaged here for all three algorithms.
+//! actor (DDPG's and TD3's for their targets; SAC's averaged actor, for acting only, unless
+//! `actor_average_tau = 0`), and one Adam optimizer per trained module; saved, loaded and
+//! Polyak-averaged here for all three algorithms.
 
 use std::path::Path;
 
@@ -40,18 +41,20 @@ pub enum ActorWeights {
     /// The actor being trained: what SB3's `predict` uses, so the thesis's prediction tests.
     #[default]
     Online,
-    /// The target actor that DDPG and TD3 keep for their targets: the Polyak average
-    /// `θ' ← τθ + (1 − τ)θ'` of the trained actor's recent weights (about the last
-    /// `policy_delay / τ` updates: 400 at the thesis's settings), which smooths the updates'
-    /// noise out of the weights. Not what the thesis evaluated.
+    /// The Polyak average `θ' ← τθ + (1 − τ)θ'` of the trained actor's recent weights, which
+    /// smooths the updates' noise out of the weights: the target actor DDPG and TD3 keep for
+    /// their targets (about the last `policy_delay / τ` updates: 400 at the thesis's
+    /// settings), SAC's averaged actor (`actor_average_tau`, blended after every actor step:
+    /// the last ~200 at 0.005), which no loss reads. Not what the thesis evaluated.
     Target,
 }
 
 impl ActorWeights {
-    /// The actor a trained agent delivers as its policy: the target actor of an agent that
-    /// keeps one (DDPG, TD3), whose prediction-test position error stays at 1.6–2.3 mm over
-    /// eleven UR3 E1 TD3 seeds against the trained actor's 2.7–7.3 mm (results/README.md;
-    /// the thesis: 2.44 mm); else the only actor there is (SAC: [`ActorWeights::Online`]).
+    /// The actor a trained agent delivers as its policy: the averaged actor of an agent that
+    /// keeps one (DDPG, TD3 and SAC by default), whose prediction-test position error stays at
+    /// 1.6–2.3 mm over eleven UR3 E1 TD3 seeds against the trained actor's 2.7–7.3 mm
+    /// (results/README.md; the thesis: 2.44 mm); else the only actor there is (SAC with
+    /// `actor_average_tau = 0`: [`ActorWeights::Online`]).
     pub fn delivered(has_target_actor: bool) -> ActorWeights {
         if has_target_actor {
             ActorWeights::Target
@@ -113,7 +116,8 @@ pub(crate) struct ActorCriticNets<A: ActorNet> {
     /// The same device without autodiff: targets and acting.
     pub inner: Device,
     pub actor: A,
-    /// DDPG's and TD3's target actor μ'; `None` for SAC.
+    /// DDPG's and TD3's target actor μ'; SAC's averaged actor (read by no loss); `None` for
+    /// SAC with `actor_average_tau = 0`.
     pub actor_target: Option<A>,
     pub critic: Critic,
     pub critic_target: Critic,

@@ -40,8 +40,9 @@ pub struct TrainSummary {
     /// Where this session's wall time went (absent in summaries written before it existed).
     #[serde(default)]
     pub time_breakdown: Option<TimeBreakdown>,
-    /// Which actor the run delivers as its policy (`"target"` for DDPG/TD3, `"online"` for
-    /// SAC: [`crate::ActorWeights::delivered`]), the one `eval` and `predict` load by default
+    /// Which actor the run delivers as its policy (`"target"`: the Polyak-averaged actor of
+    /// DDPG, TD3 and SAC; `"online"` for SAC with `actor_average_tau = 0`:
+    /// [`crate::ActorWeights::delivered`]), the one `eval` and `predict` load by default
     /// (absent in summaries written before it existed).
     #[serde(default)]
     pub policy_actor: Option<String>,

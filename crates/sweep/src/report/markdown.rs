@@ -99,16 +99,39 @@ fn training_table(report: &Report, table: Table, out: &mut String) {
     }
 }
 
+/// The prediction table's policy cell of a group's delivered test: the averaged actor (DDPG's
+/// and TD3's target actor, SAC's averaged actor) or SAC's mean action, with counts when the
+/// group's runs differ (SAC runs trained before SAC kept an averaged actor).
+fn delivered_label(runs: &[crate::report::runs::RunRecord]) -> String {
+    use crate::state::Prediction;
+    let averaged = runs
+        .iter()
+        .filter(|r| r.delivered == Prediction::TargetActor)
+        .count();
+    let sac = runs.iter().any(|r| r.algorithm.starts_with("SAC"));
+    let name = if sac {
+        "averaged actor"
+    } else {
+        "target actor"
+    };
+    match averaged {
+        0 => "delivered: mean action".to_string(),
+        n if n == runs.len() => format!("delivered: {name}"),
+        n => format!(
+            "delivered: {name} ({n} runs), mean action ({} runs)",
+            runs.len() - n
+        ),
+    }
+}
+
 fn prediction_table(report: &Report, table: Table, out: &mut String) {
     out.push_str(
         "| Robot | group | policy | n | success rate | mean reward | mean episode length | mean abs. position error [m] |\n\
          |---|---|---|---|---|---|---|---|\n",
     );
     for g in rows_of(report, table) {
-        let delivered = match crate::report::runs::delivered_prediction(&g.group.row.algorithm) {
-            crate::state::Prediction::MeanAction => "delivered: mean action",
-            _ => "delivered: target actor",
-        };
+        let delivered = delivered_label(&g.group.runs);
+        let delivered = delivered.as_str();
         for (prefix, actor) in [
             ("predict", "thesis's way: trained actor"),
             ("predict_delivered", delivered),
@@ -147,8 +170,10 @@ pub fn report_md(report: &Report, command: &str) -> String {
          `progress.csv`; prediction figures of two policies: the thesis's way \
          (`eval_prediction.txt`: the trained actor, acting as SB3's `predict` default, so SAC \
          samples) and the policy the run delivers, which `armgym eval` tests by default \
-         (DDPG's and TD3's Polyak-averaged target actor, `eval_prediction_target.txt`; SAC's \
-         mean action, `eval_prediction_deterministic.txt`): 100 targets, seed 12345, sums over \
+         (DDPG's and TD3's Polyak-averaged target actor, SAC's Polyak-averaged actor acting with \
+         its mean action, `eval_prediction_target.txt`; a SAC run trained before SAC kept one: \
+         its trained actor's mean action, `eval_prediction_deterministic.txt`): 100 targets, \
+         seed 12345, sums over \
          the successes divided by 100 as the thesis. Wall time is this project's machine against \
          the thesis's. Full statistics (median, mean) are in the per-group section and \
          report.csv.\n\n",
@@ -226,4 +251,55 @@ pub fn report_md(report: &Report, command: &str) -> String {
         out.push('\n');
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::runs::RunRecord;
+    use crate::report::thesis::RowKey;
+    use crate::state::Prediction;
+
+    fn record(algorithm: &str, delivered: Prediction) -> RunRecord {
+        RunRecord {
+            dir: "runs/seed0".into(),
+            seed: 0,
+            total_timesteps: 100_000,
+            group: "g".into(),
+            group_key: "k".into(),
+            row: RowKey {
+                robot: "ur3".into(),
+                task: "e1".into(),
+                algorithm: algorithm.to_lowercase(),
+                her: false,
+            },
+            algorithm: algorithm.into(),
+            delivered,
+            values: Default::default(),
+            curve: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn the_delivered_label_names_the_policy_and_counts_a_mixed_group() {
+        use Prediction::{MeanAction, TargetActor};
+        let label = |runs: &[(&str, Prediction)]| {
+            let runs: Vec<RunRecord> = runs.iter().map(|&(a, p)| record(a, p)).collect();
+            delivered_label(&runs)
+        };
+        assert_eq!(label(&[("TD3", TargetActor)]), "delivered: target actor");
+        assert_eq!(
+            label(&[("SAC", TargetActor), ("SAC", TargetActor)]),
+            "delivered: averaged actor"
+        );
+        assert_eq!(label(&[("SAC", MeanAction)]), "delivered: mean action");
+        assert_eq!(
+            label(&[
+                ("SAC", TargetActor),
+                ("SAC", MeanAction),
+                ("SAC", MeanAction)
+            ]),
+            "delivered: averaged actor (1 runs), mean action (2 runs)"
+        );
+    }
 }

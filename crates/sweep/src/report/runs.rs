@@ -51,6 +51,8 @@ pub struct RunRecord {
     pub row: RowKey,
     /// The algorithm as the thesis names it (`TD3 + HER`).
     pub algorithm: String,
+    /// The test of the policy it delivers ([`delivered_prediction`]).
+    pub delivered: Prediction,
     /// Its metrics by key (missing: not defined for this run, e.g. the reward from the
     /// criterion on when it never reached it, or a delivered policy not yet tested).
     pub values: BTreeMap<String, Value>,
@@ -59,7 +61,9 @@ pub struct RunRecord {
 }
 
 /// Keys of a run's configuration that do not change its numbers, left out of its group key.
-const NOT_IN_GROUP: [(&str, &str); 6] = [
+/// (`agent.actor_average_tau` changes only the delivered policy, which each run records.)
+const NOT_IN_GROUP: [(&str, &str); 7] = [
+    ("agent", "actor_average_tau"),
     ("training", "seed"),
     ("training", "threads"),
     ("training", "checkpoint_every"),
@@ -192,8 +196,8 @@ pub fn read_run(dir: &Path) -> Result<std::result::Result<RunRecord, String>> {
             state::PREDICTION_SEED
         )));
     };
-    let delivered = delivered_prediction(&algorithm);
-    let delivered = state::read_prediction(&dir.join(delivered.file()), delivered);
+    let delivered_test = delivered_prediction(&algorithm, dir);
+    let delivered = state::read_prediction(&dir.join(delivered_test.file()), delivered_test);
     // The group key: the configuration without what does not change a run's numbers.
     for (s, k) in NOT_IN_GROUP {
         if let Some(t) = doc.get_mut(s).and_then(toml::Value::as_table_mut) {
@@ -273,15 +277,22 @@ pub fn read_run(dir: &Path) -> Result<std::result::Result<RunRecord, String>> {
             her,
         },
         algorithm: thesis_alg,
+        delivered: delivered_test,
         values,
         curve,
     }))
 }
 
-/// The prediction test of the policy a run of `algorithm` (lower case) delivers: SAC's mean
-/// action, DDPG's and TD3's target actor.
-pub fn delivered_prediction(algorithm: &str) -> Prediction {
-    Prediction::delivered(algorithm != "sac")
+/// The prediction test of the policy the run in `dir` of `algorithm` (lower case) delivers, as
+/// `armgym eval` loads it by default: DDPG's and TD3's target actor; SAC's averaged actor
+/// where its policy folder holds one (`actor_target.bpk`), else its trained actor's mean
+/// action.
+pub fn delivered_prediction(algorithm: &str, dir: &Path) -> Prediction {
+    let averaged = dir
+        .join("policy")
+        .join(armgym_rl::ActorWeights::Target.file())
+        .is_file();
+    Prediction::delivered(algorithm != "sac" || averaged)
 }
 
 /// The learning curve of a `progress.csv` (header names looked up; incomplete rows skipped).
