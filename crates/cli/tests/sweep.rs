@@ -616,7 +616,7 @@ fn a_sac_run_is_tested_the_thesis_s_way_and_as_delivered() {
     assert_eq!(eval_default(), averaged);
 
     // The report: both policies, the delivered one named.
-    let report = |delivered: &serde_json::Value| {
+    let report = |delivered: &serde_json::Value, label: &str| {
         let rep = b.join("report");
         let o = armgym()
             .args(["report", &out.display().to_string()])
@@ -637,8 +637,11 @@ fn a_sac_run_is_tested_the_thesis_s_way_and_as_delivered() {
             let want = json["mean_abs_position_error"].as_f64().unwrap();
             assert!((v - want).abs() < 1e-12, "{key}: {v} against {want}");
         }
+        let md = std::fs::read_to_string(rep.join("report.md")).unwrap();
+        let label = format!("delivered: {label} (`predict_delivered`)");
+        assert!(md.contains(&label), "no `{label}` in\n{md}");
     };
-    report(&averaged);
+    report(&averaged, "averaged actor");
 
     // Without the delivered test the run is trained, not done: the next sweep runs that test
     // alone and writes the same file.
@@ -671,6 +674,6 @@ fn a_sac_run_is_tested_the_thesis_s_way_and_as_delivered() {
     let st = sweep(&file, &["--status"]);
     assert!(text(&st).contains("1 runs: done 1"), "{}", text(&st));
     assert_eq!(eval_default(), mean);
-    report(&mean);
+    report(&mean, "mean action");
     let _ = std::fs::remove_dir_all(&b);
 }

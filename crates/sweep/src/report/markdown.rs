@@ -199,7 +199,8 @@ pub fn report_md(report: &Report, command: &str) -> String {
     out.push_str("## Every group\n\n");
     for g in &report.groups {
         out.push_str(&format!(
-            "### {}\n\n{} on {}, {} — seeds {}; learning curves: [curves/{}.svg](curves/{}.svg)\n\n\
+            "### {}\n\n{} on {}, {} — seeds {}; learning curves: [curves/{}.svg](curves/{}.svg); \
+             {} (`predict_delivered`)\n\n\
              | metric | n | median | IQM | mean | 95 % interval of the IQM |\n|---|---|---|---|---|---|\n",
             g.group.name,
             g.group.algorithm,
@@ -213,6 +214,7 @@ pub fn report_md(report: &Report, command: &str) -> String {
                 .join(", "),
             crate::report::plot::slug(&g.group.name),
             crate::report::plot::slug(&g.group.name),
+            delivered_label(&g.group.runs),
         ));
         for f in &g.figures {
             let e = &f.estimate;
