@@ -117,10 +117,14 @@ fn delivered_label(runs: &[crate::report::runs::RunRecord]) -> String {
     match averaged {
         0 => "delivered: mean action".to_string(),
         n if n == runs.len() => format!("delivered: {name}"),
-        n => format!(
-            "delivered: {name} ({n} runs), mean action ({} runs)",
-            runs.len() - n
-        ),
+        n => {
+            let count = |k: usize| format!("{k} run{}", if k == 1 { "" } else { "s" });
+            format!(
+                "delivered: {name} ({}), mean action ({})",
+                count(n),
+                count(runs.len() - n)
+            )
+        }
     }
 }
 
@@ -301,7 +305,7 @@ mod tests {
                 ("SAC", MeanAction),
                 ("SAC", MeanAction)
             ]),
-            "delivered: averaged actor (1 runs), mean action (2 runs)"
+            "delivered: averaged actor (1 run), mean action (2 runs)"
         );
     }
 }
