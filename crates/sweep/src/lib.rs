@@ -3,8 +3,9 @@
 //! A sweep file ([`spec`]) names experiments, seeds, overrides and a grid; [`expand`] turns it
 //! into runs with stable directories `<out>/<experiment>/<variant>/seed<S>/`, resolving every
 //! run's configuration before any starts. Each run is an ordinary `armgym train` child
-//! ([`child`]) followed by the prediction test (`armgym eval`, 100 targets, seed 12345, trained
-//! and target actor). Where a run stands is read from its directory alone ([`state`]), so a
+//! ([`child`]) followed by the prediction tests (`armgym eval`, 100 targets, seed 12345: the
+//! trained actor as the thesis tested it and the delivered, Polyak-averaged actor; SAC also its
+//! trained actor's mean action). Where a run stands is read from its directory alone ([`state`]), so a
 //! sweep killed at any moment resumes by running it again. Runs go to a local process pool
 //! ([`local`]) or a Slurm job array ([`slurm`]); [`status`] tabulates them.
 //!

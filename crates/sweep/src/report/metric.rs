@@ -63,7 +63,8 @@ pub const TRAINING: [Metric; 9] = [
 
 /// The prediction-test metrics of one policy; `predict.` (the thesis's way: the trained actor,
 /// SAC sampling) or `predict_delivered.` (the delivered policy: DDPG's/TD3's target actor,
-/// SAC's mean action) prefixes them in report.csv.
+/// SAC's averaged actor, or a SAC run's mean action where it has none) prefixes them in
+/// report.csv.
 pub const PREDICTION: [Metric; 4] = [
     m("success", "success rate", Better::Higher, 2),
     m("reward", "mean reward", Better::Higher, 3),
