@@ -48,14 +48,8 @@ impl Run {
     pub fn has_target_actor(&self) -> bool {
         match &self.resolved.run.algorithm {
             armgym_rl::schema::AlgorithmConfig::Sac(c) => {
-                let policy = self.dir.join("policy");
-                let trained = policy
-                    .join(armgym_rl::ActorWeights::Online.file())
-                    .is_file();
-                let averaged = policy
-                    .join(armgym_rl::ActorWeights::Target.file())
-                    .is_file();
-                c.actor_average_tau > 0.0 && (averaged || !trained)
+                c.actor_average_tau > 0.0
+                    && crate::state::policy_has_average(&self.dir).unwrap_or(true)
             }
             _ => true,
         }

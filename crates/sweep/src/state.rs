@@ -92,6 +92,21 @@ impl Prediction {
         }
     }
 }
+/// Whether a run directory's final policy (`policy/`) holds the averaged actor
+/// (`actor_target.bpk`); `None` while it has no policy yet. A policy without one was trained
+/// before its agent kept it (SAC before `actor_average_tau`, DDPG/TD3 before target actors)
+/// and delivers its trained actor.
+pub fn policy_has_average(run_dir: &Path) -> Option<bool> {
+    let policy = run_dir.join("policy");
+    let averaged = policy
+        .join(armgym_rl::ActorWeights::Target.file())
+        .is_file();
+    let trained = policy
+        .join(armgym_rl::ActorWeights::Online.file())
+        .is_file();
+    (averaged || trained).then_some(averaged)
+}
+
 /// A failed run's record.
 pub const FAILED_FILE: &str = "failed.json";
 

@@ -288,11 +288,7 @@ pub fn read_run(dir: &Path) -> Result<std::result::Result<RunRecord, String>> {
 /// where its policy folder holds one (`actor_target.bpk`), else its trained actor's mean
 /// action.
 pub fn delivered_prediction(algorithm: &str, dir: &Path) -> Prediction {
-    let averaged = dir
-        .join("policy")
-        .join(armgym_rl::ActorWeights::Target.file())
-        .is_file();
-    Prediction::delivered(algorithm != "sac" || averaged)
+    Prediction::delivered(algorithm != "sac" || state::policy_has_average(dir) == Some(true))
 }
 
 /// The learning curve of a `progress.csv` (header names looked up; incomplete rows skipped).
