@@ -3,12 +3,12 @@
 //! `targets` fresh targets, one episode each, acting with the run's delivered policy by default —
 //! DDPG's and TD3's Polyak-averaged target actor (`--actor auto`), SAC's Polyak-averaged actor
 //! with its mean action (a SAC run from before SAC kept one: its trained actor's mean action) —
-//! and the thesis's way one flag away: `--actor online` makes the trained actor act, `--sample` makes SAC
-//! sample its policy as SB3's `predict` default (`deterministic=False`) and the thesis's scripts
-//! did (the JSON's `"actor"` and `"actions"` say which acted); success rate = successes /
-//! targets; mean reward, episode length and absolute position error summed over the *successful*
-//! episodes and divided by the number of targets (the thesis's way), and also divided by the
-//! number of successes (`*_per_success`). The same figures of a straight-line controller
+//! and the thesis's way one flag away: `--actor online` makes the trained actor act, `--sample`
+//! makes SAC sample its policy as SB3's `predict` default (`deterministic=False`) and the
+//! thesis's scripts did (the JSON's `"actor"` and `"actions"` say which acted); success rate =
+//! successes / targets; mean reward, episode length and absolute position error summed over the
+//! *successful* episodes and divided by the number of targets (the thesis's way), and also
+//! divided by the number of successes (`*_per_success`). The same figures of a straight-line controller
 //! (`a = clip((p_d − p)/step)`, [`armgym_env::policy::proportional`]) on the same targets come
 //! under `"straight_line"`: what a reacher that never detours scores on this draw, so a run is
 //! compared with the task's geometry and not with another draw of targets. JSON on stdout, then

@@ -452,9 +452,6 @@ mod tests {
         assert!(wants_more.alpha() < (20.0f32 * 1.1e-2).exp());
     }
 
-    /// SB3's `predict` default samples from the squashed Gaussian (THESIS_CODE §2.3): actions
-    /// vary from call to call around the mean action and ignore the collection-time random
-    /// actions (here every collected action would be uniform).
     /// Every float parameter of a module, in traversal order.
     fn flat<M: Module>(module: &M) -> Vec<f32> {
         struct Flat(Vec<f32>);
@@ -587,6 +584,9 @@ mod tests {
         }
     }
 
+    /// SB3's `predict` default samples from the squashed Gaussian (THESIS_CODE §2.3): actions
+    /// vary from call to call around the mean action and ignore the collection-time random
+    /// actions (here every collected action would be uniform).
     #[test]
     fn predict_actions_sample_the_policy_without_exploration() {
         let mut agent = Sac::new(
