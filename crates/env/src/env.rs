@@ -85,7 +85,9 @@ impl EndReason {
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct StepInfo {
     /// Distance to the target strictly below the success distance (the thesis's
-    /// `info['is_success']`), also when success does not terminate.
+    /// `info['is_success']`), also when success does not terminate; false on a step that
+    /// fails under a terminating rule (`collision` or `failure` = `"terminate"`), whatever the
+    /// distance.
     pub is_success: bool,
     /// Why the step truncated the episode, or the failure that terminated it (with
     /// `collision` or `failure` = `"terminate"`); `None` when neither. Never [`EndReason::Success`]. A step
@@ -264,8 +266,11 @@ impl EnvState {
         // A failure (collision, refused IK step, leaving the box) ends the episode by its rule.
         let (rule, penalty) = truncation.map_or((EndRule::Truncate, 0.0), |r| spec.end_rule(r));
         let reward = spec.reward(&self.p, &self.goal) - penalty;
-        let is_success = distance < cfg.success_distance;
         let failure_terminates = rule == EndRule::Terminate;
+        // Under a terminating rule a failing step is a failure even where it ends within the
+        // success distance (an arm that touches the sphere at the target has not reached it);
+        // the thesis's truncation keeps its code's `is_success`, the distance alone.
+        let is_success = distance < cfg.success_distance && !failure_terminates;
         let terminated = (cfg.terminate_on_success && is_success) || failure_terminates;
         if truncation.is_none() && self.steps >= cfg.max_steps {
             truncation = Some(EndReason::TimeLimit);

@@ -738,3 +738,57 @@ fn a_task_without_obstacle_rejects_the_e2_reward_in_code_too() {
     );
     assert!(r.is_err());
 }
+
+/// A step that lands within the success distance while the arm touches the sphere: under the
+/// thesis's truncation it is a success (its code's `is_success`, the distance alone); under
+/// `collision = "terminate"` a failure, terminal and penalised, whatever the distance.
+#[test]
+fn a_terminal_collision_at_the_target_is_no_success() {
+    let thesis = spec("ur3", EnvConfig::for_task("e2"));
+    let ours = spec(
+        "ur3",
+        EnvConfig {
+            collision: Some(EndRule::Terminate),
+            collision_penalty: Some(0.75),
+            ..EnvConfig::for_task("e2")
+        },
+    );
+    let run = |s: &Arc<EnvSpec>, goal: [f64; 3]| {
+        let mut env = Env::new(s.clone(), 0, 0);
+        let mut obs = env.reset_with_target(goal);
+        loop {
+            let st = env.step(proportional(s, &obs));
+            obs = st.obs;
+            if st.truncated || st.terminated {
+                return st;
+            }
+        }
+    };
+    // Targets on a grid around the sphere: the first whose straight episode ends by touching
+    // the sphere on the step that arrives.
+    let c = thesis.task().obstacle_center().expect("E2 has a sphere");
+    let grid: Vec<f64> = (-6..=6).map(|i| f64::from(i) * 0.005).collect();
+    let mut goals = Vec::new();
+    for x in &grid {
+        for y in &grid {
+            for z in &grid {
+                goals.push([c.x + x, c.y + y, c.z + z]);
+            }
+        }
+    }
+    let goal = goals
+        .into_iter()
+        .find(|&g| {
+            let st = run(&thesis, g);
+            st.info.is_success && st.info.truncation == Some(EndReason::Obstacle)
+        })
+        .expect("a target reached on a colliding step");
+    let (a, b) = (run(&thesis, goal), run(&ours, goal));
+    assert!(a.terminated && a.truncated && a.info.is_success);
+    assert_eq!(a.info.end_reason(a.terminated), Some(EndReason::Success));
+    assert!(b.terminated && !b.truncated && !b.info.is_success);
+    assert_eq!(b.info.end_reason(b.terminated), Some(EndReason::Obstacle));
+    assert_eq!((a.obs, a.info.distance), (b.obs, b.info.distance));
+    assert!(b.info.distance < 0.01);
+    assert_eq!(b.reward, a.reward - 0.75);
+}

@@ -61,7 +61,10 @@ pub fn run_path(spec: &Arc<EnvSpec>, via: &[Vector3<f64>], goal: &Vector3<f64>) 
         }
         // Passing close to the target on the way to a via-point is a success too. (Success,
         // not `terminated`: with `collision = "terminate"` a collision terminates as well.)
-        if s.info.is_success {
+        // A step that ends within the success distance but collides, or is refused, does not
+        // reach the target: under the thesis's truncation `is_success` is the distance alone.
+        let failed = s.info.truncation.is_some_and(|r| r != EndReason::TimeLimit);
+        if s.info.is_success && !failed {
             return PathOutcome {
                 reached: true,
                 failure: None,
@@ -124,6 +127,51 @@ mod tests {
             let out = run_path(&spec, &[], &goal);
             assert!(!out.reached, "{collision:?}");
             assert_eq!(out.failure, Some(EndReason::Obstacle), "{collision:?}");
+        }
+    }
+
+    /// A target reached only on a step that touches the sphere is not reached, under the
+    /// thesis's truncation (whose `is_success` is the distance alone) as under termination.
+    #[test]
+    fn arriving_in_contact_is_not_reaching() {
+        let robot = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/ur3.toml");
+        let spec = |collision| {
+            let config = EnvConfig {
+                collision: Some(collision),
+                ..EnvConfig::for_task("e2")
+            };
+            Arc::new(EnvSpec::load(&robot, config).expect("UR3 loads"))
+        };
+        let thesis = spec(EndRule::Truncate);
+        let c = thesis.task().obstacle_center().expect("E2 has a sphere");
+        // The first target around the sphere whose straight episode arrives in contact.
+        let grid: Vec<f64> = (-6..=6).map(|i| f64::from(i) * 0.005).collect();
+        let arrives_in_contact = |g: &Vector3<f64>| {
+            let mut env = Env::new(thesis.clone(), 0, 0);
+            env.reset_with_target([g.x, g.y, g.z]);
+            loop {
+                let s = env.step(proportional(&thesis, &env.observation()));
+                if s.truncated || s.terminated {
+                    return s.info.is_success && s.info.truncation == Some(EndReason::Obstacle);
+                }
+            }
+        };
+        let mut goals = Vec::new();
+        for &x in &grid {
+            for &y in &grid {
+                for &z in &grid {
+                    goals.push(c + Vector3::new(x, y, z));
+                }
+            }
+        }
+        let goal = goals
+            .into_iter()
+            .find(arrives_in_contact)
+            .expect("a target reached on a colliding step");
+        for s in [thesis, spec(EndRule::Terminate)] {
+            let out = run_path(&s, &[], &goal);
+            assert!(!out.reached);
+            assert_eq!(out.failure, Some(EndReason::Obstacle));
         }
     }
 }

@@ -100,7 +100,8 @@ pub struct PlacedObstacle {
 /// Places the E2 sphere for the E1 task `e1`.
 ///
 /// The E2 Target box is the part of the E1 box beyond [`NEAR_FACE`] of the way from the home
-/// along the axis on which the box reaches farthest from it; the Search box and home are
+/// along the axis on which the box reaches farthest from it (failing a placement there, the
+/// next farthest direction, and so on); the Search box and home are
 /// E1's (the thesis uses one Search box for both). Candidate spheres: centres
 /// [`CENTRE_SHARES`] of the way along that axis on the line from the home to the E2 box's
 /// centre, moved off it by [`OFFSETS`], radii [`RADII`] of the reach and of the length scale
@@ -114,6 +115,7 @@ pub struct PlacedObstacle {
 /// six distances, inside the Search box), else through that point and one beside the target,
 /// else through points off the home and off the target on the same side. The first with its hit share in range and every
 /// target reached wins; failing that, one within 0.05 of the range with every target reached.
+/// A target counts as reached only on a step free of collisions ([`run_path`]).
 ///
 /// # Errors
 /// [`DeriveError::NoObstacle`] naming why no centre qualified; [`DeriveError::Env`].
@@ -129,25 +131,73 @@ pub fn place_obstacle<R: Rng + ?Sized>(
     let scale = obstacle_scale(options, reach);
     let h = e1.home_position(robot);
     let t = &e1.target;
-    let (axis, sign, span) = (0..3)
+    // Every direction from the home, farthest reach of the box first: where the sphere on the
+    // first blocks some targets for good (a SCARA's quill hangs above every target below a
+    // sphere on the way down), the next may not.
+    let mut directions: Vec<(usize, f64, f64)> = (0..3)
         .flat_map(|a| [(a, 1.0, t.max[a] - h[a]), (a, -1.0, h[a] - t.min[a])])
-        .fold((0, 1.0, f64::NEG_INFINITY), |best, c| {
-            if c.2 > best.2 {
-                c
-            } else {
-                best
-            }
+        .filter(|d| d.2 >= 0.05 * scale)
+        .collect();
+    directions.sort_by(|a, b| b.2.total_cmp(&a.2));
+    if directions.is_empty() {
+        let span = (0..3)
+            .flat_map(|a| [t.max[a] - h[a], h[a] - t.min[a]])
+            .fold(f64::NEG_INFINITY, f64::max);
+        return Err(DeriveError::NoObstacle {
+            file: file.to_path_buf(),
+            reason: format!(
+                "the E1 Target box reaches only {span:.4} m from the home's end-effector, too \
+                 close for a sphere between them"
+            ),
         });
-    let no = |reason: String| DeriveError::NoObstacle {
-        file: file.to_path_buf(),
-        reason,
-    };
-    if span < 0.05 * scale {
-        return Err(no(format!(
-            "the E1 Target box reaches only {span:.4} m from the home's end-effector, too close \
-             for a sphere between them"
-        )));
     }
+    let mut reasons = Vec::new();
+    for (axis, sign, span) in directions {
+        match place_along(robot, model, e1, options, reach, (axis, sign, span), rng) {
+            Ok(placed) => return Ok(placed),
+            Err(Placement::Failed(reason)) => reasons.push(format!(
+                "towards {}{}: {reason}",
+                if sign > 0.0 { '+' } else { '-' },
+                ['x', 'y', 'z'][axis]
+            )),
+            Err(Placement::Error(e)) => return Err(e),
+        }
+    }
+    Err(DeriveError::NoObstacle {
+        file: file.to_path_buf(),
+        reason: reasons.join("; "),
+    })
+}
+
+/// Why [`place_along`] placed no sphere.
+enum Placement {
+    /// No candidate passed, and why.
+    Failed(String),
+    /// The environment could not be built.
+    Error(DeriveError),
+}
+
+impl From<DeriveError> for Placement {
+    fn from(e: DeriveError) -> Self {
+        Placement::Error(e)
+    }
+}
+
+/// [`place_obstacle`] along one direction from the home: `(axis, sign, span)`, the box reaching
+/// `span` from the home's end-effector along `sign`·`axis`.
+fn place_along<R: Rng + ?Sized>(
+    robot: &Robot,
+    model: &CollisionModel,
+    e1: &Task,
+    options: &DeriveOptions,
+    reach: f64,
+    (axis, sign, span): (usize, f64, f64),
+    rng: &mut R,
+) -> Result<PlacedObstacle, Placement> {
+    let scale = obstacle_scale(options, reach);
+    let h = e1.home_position(robot);
+    let t = &e1.target;
+    let no = Placement::Failed;
     let mut target = *t;
     let near = h[axis] + sign * NEAR_FACE * span;
     if sign > 0.0 {
