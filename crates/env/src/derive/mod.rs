@@ -406,7 +406,7 @@ pub fn derive_tasks(
                 obstacle: Some((o.center.into(), o.radius)),
                 obstacle_hit_share: Some(o.hit_share),
                 detour_success: Some(o.detour_success),
-                shrinks: 0,
+                shrinks: o.shrinks,
             },
             task,
         })

@@ -69,6 +69,17 @@ const CENTRE_SHARES: [f64; 4] = [0.45, 0.35, 0.25, 0.55];
 /// The E2 Target box starts this share of the way from the home to the far face.
 const NEAR_FACE: f64 = 0.6;
 
+/// Times the E2 Target box may be shrunk, a face moved in by [`E2_SHRINK`] of its edge, for
+/// the best placement whose detours miss a few targets (as the E1 box is,
+/// [`super::target_box::MAX_SHRINKS`]).
+pub const MAX_E2_SHRINKS: usize = 4;
+
+/// The share of its edge a face of the E2 Target box moves in per shrink.
+const E2_SHRINK: f64 = 0.15;
+
+/// A placement is shrunk for only if its detours reach at least this share of the targets.
+const SHRINK_FROM: f64 = 0.95;
+
 /// The length every distance of the obstacle search is a share of: twice the edge of the
 /// Target box's probe grid (`2 · box_fraction · reach`), so the sphere, its offsets and the
 /// detours scale with the box they sit in (at `box_fraction` 0.5 it is the reach itself).
@@ -95,6 +106,10 @@ pub struct PlacedObstacle {
     pub detour_success: f64,
     /// Smallest σ_min along the reached paths.
     pub min_singular_value: f64,
+    /// Times the E2 Target box was shrunk for the detours ([`MAX_E2_SHRINKS`]).
+    pub shrinks: usize,
+    /// The targets reached neither straight nor by a detour.
+    pub missed: Vec<Vector3<f64>>,
 }
 
 /// Places the E2 sphere for the E1 task `e1`.
@@ -114,8 +129,11 @@ pub struct PlacedObstacle {
 /// through a via-point beside the sphere (above, below, left, right and the diagonals, at
 /// six distances, inside the Search box), else through that point and one beside the target,
 /// else through points off the home and off the target on the same side. The first with its hit share in range and every
-/// target reached wins; failing that, one within 0.05 of the range with every target reached.
-/// A target counts as reached only on a step free of collisions ([`run_path`]).
+/// target reached wins; failing that, one within 0.05 of the range with every target reached;
+/// failing that, the placement whose detours reach the most targets (at least [`SHRINK_FROM`])
+/// with its E2 box shrunk, the face its missed targets lean towards moved in (at most
+/// [`MAX_E2_SHRINKS`] times, fresh targets each time). A target counts as reached only on a
+/// step free of collisions ([`run_path`]).
 ///
 /// # Errors
 /// [`DeriveError::NoObstacle`] naming why no centre qualified; [`DeriveError::Env`].
@@ -211,7 +229,10 @@ fn place_along<R: Rng + ?Sized>(
     let [lo, hi] = options.hit_share;
     let mid = 0.5 * (lo + hi);
     let config = e1_config(options);
-    let build = |center: Vector3<f64>, r: f64| -> Result<Option<Arc<EnvSpec>>, DeriveError> {
+    let build_in = |center: Vector3<f64>,
+                    r: f64,
+                    target: Aabb|
+     -> Result<Option<Arc<EnvSpec>>, DeriveError> {
         let obstacle = Obstacle::Sphere { center, radius: r };
         let task = Task::new(robot, "e2", &e1.home, e1.search, target, Some(obstacle))?;
         let spec = EnvSpec::new(robot.clone(), model.clone(), task, config.clone())?;
@@ -228,6 +249,7 @@ fn place_along<R: Rng + ?Sized>(
         .map_err(crate::EnvError::from)?;
         Ok(check.obstacle.is_none().then(|| Arc::new(spec)))
     };
+    let build = |center: Vector3<f64>, r: f64| build_in(center, r, target);
     let hit_share = |o: &[PathOutcome]| {
         o.iter()
             .filter(|o| o.failure == Some(EndReason::Obstacle))
@@ -284,6 +306,8 @@ fn place_along<R: Rng + ?Sized>(
     screened.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut tries = Vec::new();
     let mut fallback: Option<PlacedObstacle> = None;
+    // The placement whose detours reach the most targets, its hit share near the range.
+    let mut best: Option<PlacedObstacle> = None;
     let mut checks = [0usize; 2];
     for (key, center, radius) in screened {
         // The key's integer part is the family: at most MAX_FULL_CHECKS of each.
@@ -311,16 +335,67 @@ fn place_along<R: Rng + ?Sized>(
         let near = placed.hit_share >= lo - 0.05 && placed.hit_share <= hi + 0.05;
         if placed.detour_success >= 1.0 && near && fallback.is_none() {
             fallback = Some(placed);
+        } else if near
+            && placed.detour_success >= SHRINK_FROM
+            && best
+                .as_ref()
+                .is_none_or(|b| placed.detour_success > b.detour_success)
+        {
+            best = Some(placed);
         }
     }
-    fallback.ok_or_else(|| {
-        no(format!(
-            "no placement with a hit share in range has a detour for every one of {} \
-             targets: {}",
-            goals.len(),
-            tries.join("; ")
-        ))
-    })
+    if let Some(placed) = fallback {
+        return Ok(placed);
+    }
+    // Failing that, the best placement with a smaller E2 box: the face its missed targets lean
+    // towards moves in, and the detours are checked again on fresh targets.
+    if let Some(mut placed) = best {
+        for shrinks in 1..=MAX_E2_SHRINKS {
+            let mut target = placed.task.target;
+            let c = target.center();
+            let half = target.half_extents();
+            let mut lean = Vector3::zeros();
+            for g in &placed.missed {
+                lean += (g - c).component_div(&half.map(|v| v.max(1e-12)));
+            }
+            lean /= placed.missed.len().max(1) as f64;
+            let axis = lean.iamax();
+            let cut = E2_SHRINK * 2.0 * half[axis];
+            if lean[axis] >= 0.0 {
+                target.max[axis] -= cut;
+            } else {
+                target.min[axis] += cut;
+            }
+            let target = canonical_box(&target, true);
+            let (center, radius) = (placed.center, placed.radius);
+            let Some(spec) = build_in(center, radius, target)? else {
+                break;
+            };
+            let goals = sample_box(&target, options.samples, rng);
+            let mut next = check_all(&spec, &goals, &center, radius, scale, options);
+            next.shrinks = shrinks;
+            let near = next.hit_share >= lo - 0.05 && next.hit_share <= hi + 0.05;
+            tries.push(format!(
+                "centre {:?}, r = {radius:.4} m, Target box shrunk {shrinks} times: hit share \
+                 {:.3}, detour success {:.3}",
+                <[f64; 3]>::from(center),
+                next.hit_share,
+                next.detour_success
+            ));
+            if next.detour_success >= 1.0 && near {
+                return Ok(next);
+            }
+            if !near {
+                break;
+            }
+            placed = next;
+        }
+    }
+    Err(no(format!(
+        "no placement with a hit share in range has a detour for every one of {} targets: {}",
+        goals.len(),
+        tries.join("; ")
+    )))
 }
 
 /// Straight episodes to every goal, detours for the failures (via-points `scale` shares away,
@@ -354,6 +429,12 @@ pub(crate) fn check_all(
         })
         .collect();
     let reached = results.iter().filter(|r| r.is_some()).count();
+    let missed = goals
+        .iter()
+        .zip(&results)
+        .filter(|(_, r)| r.is_none())
+        .map(|(g, _)| *g)
+        .collect();
     let min_singular_value = results
         .iter()
         .flatten()
@@ -369,6 +450,8 @@ pub(crate) fn check_all(
         straight_success: straight_ok as f64 / n,
         detour_success: reached as f64 / n,
         min_singular_value,
+        shrinks: 0,
+        missed,
     }
 }
 
