@@ -4,7 +4,7 @@
 
 use super::episodes::{run_path, straight_batch, PathOutcome};
 use super::output::{canonical_box, round};
-use super::target_box::{e1_config, passes, sample_box};
+use super::target_box::{e1_config, passes, sample_box, shrink_towards};
 use super::{DeriveError, DeriveOptions};
 use crate::{EndReason, EnvSpec, Task};
 use armgym_collision::{check_configuration, Aabb, CollisionModel, CollisionScratch, Obstacle};
@@ -229,26 +229,24 @@ fn place_along<R: Rng + ?Sized>(
     let [lo, hi] = options.hit_share;
     let mid = 0.5 * (lo + hi);
     let config = e1_config(options);
-    let build_in = |center: Vector3<f64>,
-                    r: f64,
-                    target: Aabb|
-     -> Result<Option<Arc<EnvSpec>>, DeriveError> {
-        let obstacle = Obstacle::Sphere { center, radius: r };
-        let task = Task::new(robot, "e2", &e1.home, e1.search, target, Some(obstacle))?;
-        let spec = EnvSpec::new(robot.clone(), model.clone(), task, config.clone())?;
-        // The home must be clear of the obstacle, or no episode starts legally.
-        let mut scratch = CollisionScratch::default();
-        let check = check_configuration(
-            robot,
-            model,
-            spec.obstacles(),
-            &e1.home,
-            spec.ik_options(),
-            &mut scratch,
-        )
-        .map_err(crate::EnvError::from)?;
-        Ok(check.obstacle.is_none().then(|| Arc::new(spec)))
-    };
+    let build_in =
+        |center: Vector3<f64>, r: f64, target: Aabb| -> Result<Option<Arc<EnvSpec>>, DeriveError> {
+            let obstacle = Obstacle::Sphere { center, radius: r };
+            let task = Task::new(robot, "e2", &e1.home, e1.search, target, Some(obstacle))?;
+            let spec = EnvSpec::new(robot.clone(), model.clone(), task, config.clone())?;
+            // The home must be clear of the obstacle, or no episode starts legally.
+            let mut scratch = CollisionScratch::default();
+            let check = check_configuration(
+                robot,
+                model,
+                spec.obstacles(),
+                &e1.home,
+                spec.ik_options(),
+                &mut scratch,
+            )
+            .map_err(crate::EnvError::from)?;
+            Ok(check.obstacle.is_none().then(|| Arc::new(spec)))
+        };
     let build = |center: Vector3<f64>, r: f64| build_in(center, r, target);
     let hit_share = |o: &[PathOutcome]| {
         o.iter()
@@ -347,48 +345,20 @@ fn place_along<R: Rng + ?Sized>(
     if let Some(placed) = fallback {
         return Ok(placed);
     }
-    // Failing that, the best placement with a smaller E2 box: the face its missed targets lean
-    // towards moves in, and the detours are checked again on fresh targets.
-    if let Some(mut placed) = best {
-        for shrinks in 1..=MAX_E2_SHRINKS {
-            let mut target = placed.task.target;
-            let c = target.center();
-            let half = target.half_extents();
-            let mut lean = Vector3::zeros();
-            for g in &placed.missed {
-                lean += (g - c).component_div(&half.map(|v| v.max(1e-12)));
-            }
-            lean /= placed.missed.len().max(1) as f64;
-            let axis = lean.iamax();
-            let cut = E2_SHRINK * 2.0 * half[axis];
-            if lean[axis] >= 0.0 {
-                target.max[axis] -= cut;
-            } else {
-                target.min[axis] += cut;
-            }
-            let target = canonical_box(&target, true);
-            let (center, radius) = (placed.center, placed.radius);
+    // Failing that, the best placement with a smaller E2 box, checked again on fresh targets.
+    if let Some(placed) = best {
+        let (center, radius) = (placed.center, placed.radius);
+        let shrunk = shrink_for_detours(placed, [lo, hi], &mut tries, |target| {
             let Some(spec) = build_in(center, radius, target)? else {
-                break;
+                return Ok(None);
             };
             let goals = sample_box(&target, options.samples, rng);
-            let mut next = check_all(&spec, &goals, &center, radius, scale, options);
-            next.shrinks = shrinks;
-            let near = next.hit_share >= lo - 0.05 && next.hit_share <= hi + 0.05;
-            tries.push(format!(
-                "centre {:?}, r = {radius:.4} m, Target box shrunk {shrinks} times: hit share \
-                 {:.3}, detour success {:.3}",
-                <[f64; 3]>::from(center),
-                next.hit_share,
-                next.detour_success
-            ));
-            if next.detour_success >= 1.0 && near {
-                return Ok(next);
-            }
-            if !near {
-                break;
-            }
-            placed = next;
+            Ok(Some(check_all(
+                &spec, &goals, &center, radius, scale, options,
+            )))
+        })?;
+        if let Some(placed) = shrunk {
+            return Ok(placed);
         }
     }
     Err(no(format!(
@@ -396,6 +366,52 @@ fn place_along<R: Rng + ?Sized>(
         goals.len(),
         tries.join("; ")
     )))
+}
+
+/// Shrinks `placed`'s E2 Target box until its detours reach every target: each time the face
+/// its missed targets lean towards moves in by [`E2_SHRINK`] of its edge
+/// ([`shrink_towards`]) and `check` gives the placement on the smaller box (fresh targets;
+/// `None` when the sphere no longer fits the task). Stops with `None` after
+/// [`MAX_E2_SHRINKS`], when `check` gives `None`, or when the hit share leaves `hit_share`
+/// widened by 0.05 (the sphere would no longer block the task's share). Each try is described
+/// in `tries`.
+///
+/// # Errors
+/// Those of `check`.
+fn shrink_for_detours<F>(
+    mut placed: PlacedObstacle,
+    hit_share: [f64; 2],
+    tries: &mut Vec<String>,
+    mut check: F,
+) -> Result<Option<PlacedObstacle>, DeriveError>
+where
+    F: FnMut(Aabb) -> Result<Option<PlacedObstacle>, DeriveError>,
+{
+    let [lo, hi] = hit_share;
+    for shrinks in 1..=MAX_E2_SHRINKS {
+        let target = shrink_towards(&placed.task.target, &placed.missed, E2_SHRINK);
+        let Some(mut next) = check(target)? else {
+            return Ok(None);
+        };
+        next.shrinks = shrinks;
+        tries.push(format!(
+            "centre {:?}, r = {:.4} m, Target box shrunk {shrinks} times: hit share {:.3}, \
+             detour success {:.3}",
+            <[f64; 3]>::from(next.center),
+            next.radius,
+            next.hit_share,
+            next.detour_success
+        ));
+        let near = next.hit_share >= lo - 0.05 && next.hit_share <= hi + 0.05;
+        if !near {
+            return Ok(None);
+        }
+        if next.detour_success >= 1.0 {
+            return Ok(Some(next));
+        }
+        placed = next;
+    }
+    Ok(None)
 }
 
 /// Straight episodes to every goal, detours for the failures (via-points `scale` shares away,
@@ -528,4 +544,151 @@ fn detour(
         }
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::EnvConfig;
+
+    /// UR3's E2 placement with its Target box `target`, missing the lattice points of the box
+    /// that `missed` picks (11³ points, so the shares are exact).
+    fn placement(target: Aabb, missed: impl Fn(&Vector3<f64>) -> bool) -> PlacedObstacle {
+        let robot = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/ur3.toml");
+        let spec = EnvSpec::load(&robot, EnvConfig::for_task("e2")).expect("UR3 loads");
+        let mut task = spec.task().clone();
+        task.target = target;
+        let points: Vec<Vector3<f64>> = (0..11 * 11 * 11)
+            .map(|i| {
+                let t = Vector3::new(i % 11, (i / 11) % 11, i / 121).map(|k| k as f64 / 10.0);
+                target.min + (target.max - target.min).component_mul(&t)
+            })
+            .collect();
+        let missed: Vec<Vector3<f64>> = points.iter().copied().filter(|p| missed(p)).collect();
+        PlacedObstacle {
+            task,
+            center: Vector3::new(0.3, 0.0, 0.1),
+            radius: 0.02,
+            targets: points.len(),
+            hit_share: 0.3,
+            straight_success: 0.7,
+            detour_success: 1.0 - missed.len() as f64 / points.len() as f64,
+            min_singular_value: 0.1,
+            shrinks: 0,
+            missed,
+        }
+    }
+
+    fn ur3_box() -> Aabb {
+        Aabb {
+            min: Vector3::new(0.25, -0.15, 0.05),
+            max: Vector3::new(0.40, 0.15, 0.25),
+        }
+    }
+
+    /// Targets missed beyond x = min + 0.8·L (L the x edge): one shrink leaves the +x face
+    /// at 0.85·L, still past them; the second at 0.85²·L = 0.7225·L, clear of them. The −x
+    /// face and the other axes stay where they were.
+    #[test]
+    fn misses_at_the_far_face_move_that_face_in_until_none_is_left() {
+        let b = ur3_box();
+        let l = b.max.x - b.min.x;
+        let plane = b.min.x + 0.8 * l;
+        let first = placement(b, |p| p.x > plane);
+        assert!(first.detour_success < 1.0);
+        let mut tries = Vec::new();
+        let mut boxes = Vec::new();
+        let done = shrink_for_detours(first, [0.2, 0.4], &mut tries, |t| {
+            boxes.push(t);
+            Ok(Some(placement(t, |p| p.x > plane)))
+        })
+        .unwrap()
+        .expect("two shrinks clear the misses");
+        assert_eq!(done.shrinks, 2);
+        assert_eq!(done.detour_success, 1.0);
+        assert_eq!(tries.len(), 2);
+        assert_eq!(boxes.len(), 2);
+        assert!((boxes[0].max.x - (b.min.x + 0.85 * l)).abs() <= RESOLUTION_TOL);
+        let t = done.task.target;
+        assert!((t.max.x - (b.min.x + 0.7225 * l)).abs() <= 2.0 * RESOLUTION_TOL);
+        for axis in 0..3 {
+            assert!(
+                (t.min[axis] - b.min[axis]).abs() <= RESOLUTION_TOL,
+                "{axis}"
+            );
+            if axis != 0 {
+                assert!(
+                    (t.max[axis] - b.max[axis]).abs() <= RESOLUTION_TOL,
+                    "{axis}"
+                );
+            }
+        }
+    }
+
+    /// Misses at the low z face move that face up: 0.15·L, then 0.15·L + 0.15·0.85·L =
+    /// 0.2775·L, past misses below 0.2·L.
+    #[test]
+    fn misses_at_a_low_face_move_it_up() {
+        let b = ur3_box();
+        let l = b.max.z - b.min.z;
+        let plane = b.min.z + 0.2 * l;
+        let mut tries = Vec::new();
+        let done = shrink_for_detours(placement(b, |p| p.z < plane), [0.2, 0.4], &mut tries, |t| {
+            Ok(Some(placement(t, |p| p.z < plane)))
+        })
+        .unwrap()
+        .expect("two shrinks clear the misses");
+        assert_eq!(done.shrinks, 2);
+        let t = done.task.target;
+        assert!((t.min.z - (b.min.z + 0.2775 * l)).abs() <= 2.0 * RESOLUTION_TOL);
+        assert!((t.max.z - b.max.z).abs() <= RESOLUTION_TOL);
+    }
+
+    /// Misses beyond 0.3·L need 0.85ᵏ < 0.3, k = 8 shrinks: more than allowed, so no
+    /// placement, after MAX_E2_SHRINKS tries.
+    #[test]
+    fn too_many_shrinks_give_no_placement() {
+        let b = ur3_box();
+        let plane = b.min.x + 0.3 * (b.max.x - b.min.x);
+        let mut tries = Vec::new();
+        let none = shrink_for_detours(placement(b, |p| p.x > plane), [0.2, 0.4], &mut tries, |t| {
+            Ok(Some(placement(t, |p| p.x > plane)))
+        })
+        .unwrap();
+        assert!(none.is_none());
+        assert_eq!(tries.len(), MAX_E2_SHRINKS);
+    }
+
+    /// A smaller box on which the sphere no longer blocks the task's share, or no longer fits
+    /// it, ends the shrinking with no placement.
+    #[test]
+    fn a_hit_share_out_of_range_or_no_fit_ends_the_shrinking() {
+        let b = ur3_box();
+        let plane = b.min.x + 0.8 * (b.max.x - b.min.x);
+        let mut tries = Vec::new();
+        let out = shrink_for_detours(placement(b, |p| p.x > plane), [0.2, 0.4], &mut tries, |t| {
+            let mut p = placement(t, |_| false);
+            p.hit_share = 0.46;
+            Ok(Some(p))
+        })
+        .unwrap();
+        assert!(out.is_none());
+        assert_eq!(tries.len(), 1);
+        let mut calls = 0;
+        let out = shrink_for_detours(
+            placement(b, |p| p.x > plane),
+            [0.2, 0.4],
+            &mut tries,
+            |_| {
+                calls += 1;
+                Ok(None)
+            },
+        )
+        .unwrap();
+        assert!(out.is_none());
+        assert_eq!(calls, 1);
+    }
+
+    /// One snap to the output grid moves a face by less than this.
+    const RESOLUTION_TOL: f64 = super::super::output::RESOLUTION + 1e-12;
 }

@@ -189,11 +189,11 @@ pub fn grow_target_box<R: Rng + ?Sized>(
         )?);
         let goals = sample_box(&target, options.samples, rng);
         let outcomes = straight_batch(&spec, &goals);
-        let failed: Vec<&Vector3<f64>> = goals
+        let failed: Vec<Vector3<f64>> = goals
             .iter()
             .zip(&outcomes)
             .filter(|(_, o)| !passes(o, options.min_singular_value))
-            .map(|(g, _)| g)
+            .map(|(g, _)| *g)
             .collect();
         if failed.is_empty() {
             let min_sv = outcomes
@@ -211,26 +211,35 @@ pub fn grow_target_box<R: Rng + ?Sized>(
                 shrinks,
             }));
         }
-        // Move the face the failures lean towards inwards.
+        target = shrink_towards(&target, &failed, SHRINK);
+    }
+    Ok(Err(miss(format!(
+        "the box failed verification after {MAX_SHRINKS} shrinks"
+    ))))
+}
+
+/// `target` with the face its `failed` points lean towards (their mean offset from the
+/// centre, in shares of the half-edges) moved inwards by `share` of that edge, snapped inwards
+/// to the output grid ([`canonical_box`]). With no failed points, `target` canonicalised.
+pub(crate) fn shrink_towards(target: &Aabb, failed: &[Vector3<f64>], share: f64) -> Aabb {
+    let mut target = *target;
+    if !failed.is_empty() {
         let c = target.center();
-        let half_size = target.half_extents();
+        let half = target.half_extents();
         let mut lean = Vector3::zeros();
-        for g in &failed {
-            lean += (*g - c).component_div(&half_size.map(|v| v.max(1e-12)));
+        for g in failed {
+            lean += (g - c).component_div(&half.map(|v| v.max(1e-12)));
         }
         lean /= failed.len() as f64;
         let axis = lean.iamax();
-        let cut = SHRINK * 2.0 * half_size[axis];
+        let cut = share * 2.0 * half[axis];
         if lean[axis] >= 0.0 {
             target.max[axis] -= cut;
         } else {
             target.min[axis] += cut;
         }
-        target = canonical_box(&target, true);
     }
-    Ok(Err(miss(format!(
-        "the box failed verification after {MAX_SHRINKS} shrinks"
-    ))))
+    canonical_box(&target, true)
 }
 
 /// Grid index ranges `[lo, hi]` (inclusive, at least one cell per axis) of the largest box
