@@ -238,7 +238,7 @@ pub struct TaskSummary {
     pub obstacle: Option<([f64; 3], f64)>,
     /// E2: share of straight paths the obstacle blocks.
     pub obstacle_hit_share: Option<f64>,
-    /// E2: share of targets reached straight or by a detour through one via-point.
+    /// E2: share of targets reached straight or by a detour through one or two via-points.
     pub detour_success: Option<f64>,
     /// Times the Target box was shrunk after a failed verification.
     pub shrinks: usize,

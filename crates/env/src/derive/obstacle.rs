@@ -1,6 +1,7 @@
 //! The E2 obstacle: a sphere between the home and a part of the E1 Target box, sized so that
-//! it blocks a chosen share of the straight paths, with a detour through one via-point
-//! verified for every target that the straight path does not reach.
+//! it blocks a chosen share of the straight paths, with a detour through one or two via-points
+//! verified for every target that the straight path does not reach (the E2 box shrunk where
+//! the best placement's detours miss a few).
 
 use super::episodes::{run_path, straight_batch, PathOutcome};
 use super::output::{canonical_box, round};
@@ -291,6 +292,13 @@ fn place_along<R: Rng + ?Sized>(
                 }
             }
         }
+    }
+    if candidates == 0 {
+        return Err(no(
+            "no sphere fits between the home and the E2 targets (clear of them and of the \
+             home configuration, inside the Search box)"
+                .to_string(),
+        ));
     }
     if screened.is_empty() {
         return Err(no(format!(

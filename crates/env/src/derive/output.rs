@@ -98,11 +98,20 @@ pub fn task_source(command: &str, t: &DerivedTask) -> String {
     if let (Some(h), Some(d)) = (s.obstacle_hit_share, s.detour_success) {
         let _ = write!(
             out,
-            "; the obstacle blocks {:.1} % of the straight paths, a detour through one \
-             via-point reaches {:.1} %",
+            "; the obstacle blocks {:.1} % of the straight paths, a detour through one or \
+             two via-points reaches {:.1} %",
             100.0 * h,
             100.0 * d
         );
+    }
+    if s.shrinks > 0 {
+        let times = if s.shrinks == 1 { "once" } else { "times" };
+        let n = if s.shrinks == 1 {
+            String::new()
+        } else {
+            format!("{} ", s.shrinks)
+        };
+        let _ = write!(out, " (the Target box shrunk {n}{times} to pass)");
     }
     out
 }
