@@ -14,6 +14,7 @@ use nalgebra::Vector3;
 use rand::Rng;
 use rayon::prelude::*;
 use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
 /// Targets the radius search runs on (the final figures use all of
@@ -80,6 +81,12 @@ const E2_SHRINK: f64 = 0.15;
 
 /// A placement is shrunk for only if its detours reach at least this share of the targets.
 const SHRINK_FROM: f64 = 0.95;
+
+/// The most of `n` targets a placement's detours may miss and still be shrunk for
+/// ([`SHRINK_FROM`]).
+fn shrink_limit(n: usize) -> usize {
+    ((1.0 - SHRINK_FROM) * n as f64 + 1e-9).floor() as usize
+}
 
 /// The length every distance of the obstacle search is a share of: twice the edge of the
 /// Target box's probe grid (`2 · box_fraction · reach`), so the sphere, its offsets and the
@@ -325,7 +332,24 @@ fn place_along<R: Rng + ?Sized>(
         let Some(spec) = build(center, radius)? else {
             continue;
         };
-        let placed = check_all(&spec, &goals, &center, radius, scale, options);
+        // A placement is of use only if its detours miss no target, or fewer than the best so
+        // far and few enough to shrink for: its check stops once it misses more.
+        let limit = match (&fallback, &best) {
+            (Some(_), _) => 0,
+            (None, Some(b)) => b.missed.len().saturating_sub(1),
+            (None, None) => shrink_limit(goals.len()),
+        };
+        let (placed, gave_up) = check_until(&spec, &goals, &center, radius, scale, options, limit);
+        if gave_up {
+            tries.push(format!(
+                "centre {:?}, r = {radius:.4} m: hit share {:.3}, detours miss more than {limit} \
+                 of {} targets",
+                <[f64; 3]>::from(center),
+                placed.hit_share,
+                goals.len()
+            ));
+            continue;
+        }
         let in_range = (lo..=hi).contains(&placed.hit_share);
         if placed.detour_success >= 1.0 && in_range {
             return Ok(placed);
@@ -432,6 +456,22 @@ pub(crate) fn check_all(
     scale: f64,
     options: &DeriveOptions,
 ) -> PlacedObstacle {
+    check_until(spec, goals, center, radius, scale, options, usize::MAX).0
+}
+
+/// [`check_all`] that stops trying detours once more than `limit` goals are known to have
+/// none; `true` when it did (the figures then count the untried goals as missed). Whether it
+/// stops does not depend on the order the threads take the goals in: a goal is skipped only
+/// once more than `limit` have failed.
+fn check_until(
+    spec: &Arc<EnvSpec>,
+    goals: &[Vector3<f64>],
+    center: &Vector3<f64>,
+    radius: f64,
+    scale: f64,
+    options: &DeriveOptions,
+    limit: usize,
+) -> (PlacedObstacle, bool) {
     let min_sv = options.min_singular_value;
     let straight = straight_batch(spec, goals);
     let hits = straight
@@ -441,17 +481,25 @@ pub(crate) fn check_all(
     let straight_ok = straight.iter().filter(|o| passes(o, min_sv)).count();
     let h = spec.home_position();
     let search = spec.task().search;
+    let failed = AtomicUsize::new(0);
     let results: Vec<Option<PathOutcome>> = goals
         .par_iter()
         .zip(&straight)
         .map(|(g, o)| {
             if passes(o, min_sv) {
-                Some(*o)
-            } else {
-                detour(spec, &h, g, center, radius, scale, &search, min_sv)
+                return Some(*o);
             }
+            if failed.load(Ordering::Relaxed) > limit {
+                return None;
+            }
+            let d = detour(spec, &h, g, center, radius, scale, &search, min_sv);
+            if d.is_none() {
+                failed.fetch_add(1, Ordering::Relaxed);
+            }
+            d
         })
         .collect();
+    let gave_up = failed.into_inner() > limit;
     let reached = results.iter().filter(|r| r.is_some()).count();
     let missed = goals
         .iter()
@@ -465,7 +513,7 @@ pub(crate) fn check_all(
         .map(|o| o.min_singular_value)
         .fold(f64::INFINITY, f64::min);
     let n = goals.len().max(1) as f64;
-    PlacedObstacle {
+    let placed = PlacedObstacle {
         task: spec.task().clone(),
         center: *center,
         radius,
@@ -476,7 +524,8 @@ pub(crate) fn check_all(
         min_singular_value,
         shrinks: 0,
         missed,
-    }
+    };
+    (placed, gave_up)
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -695,6 +744,59 @@ mod tests {
         .unwrap();
         assert!(out.is_none());
         assert_eq!(calls, 1);
+    }
+
+    /// A check that gives up agrees with the full one: with the limit at the number of goals
+    /// the full check misses it goes through to the same figures; one below, it stops. The
+    /// misses are sure: five goals lie inside a sphere placed in UR3's E2 box, clear of the
+    /// home.
+    #[test]
+    fn giving_up_agrees_with_the_full_check() {
+        let robot = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/ur3.toml");
+        let base = EnvSpec::load(&robot, EnvConfig::for_task("e2")).expect("UR3 loads");
+        let mut task = base.task().clone();
+        let t = task.target;
+        let center = t.center();
+        let radius = 0.02;
+        task.obstacle = Some(Obstacle::Sphere { center, radius });
+        let spec = Arc::new(
+            EnvSpec::new(
+                base.robot().clone(),
+                base.model().clone(),
+                task,
+                EnvConfig::for_task("e2"),
+            )
+            .expect("the task builds"),
+        );
+        let mut goals: Vec<Vector3<f64>> = (0..27)
+            .map(|i| {
+                let k = Vector3::new(i % 3, (i / 3) % 3, i / 9).map(|k| f64::from(k) * 0.45 + 0.05);
+                t.min + (t.max - t.min).component_mul(&k)
+            })
+            .filter(|g| (g - center).norm() > radius + 0.01)
+            .collect();
+        for d in [-0.005, 0.0, 0.005] {
+            goals.push(center + Vector3::new(d, 0.0, 0.0));
+        }
+        goals.push(center + Vector3::new(0.0, 0.005, 0.0));
+        goals.push(center + Vector3::new(0.0, 0.0, -0.005));
+        let options = DeriveOptions::default();
+        let (full, gave_up) =
+            check_until(&spec, &goals, &center, radius, 0.1, &options, usize::MAX);
+        assert!(!gave_up);
+        let m = full.missed.len();
+        assert!(m >= 5, "the goals inside the sphere are missed: {m}");
+        for g in &goals[goals.len() - 5..] {
+            assert!(
+                full.missed.contains(g),
+                "{g:?} inside the sphere is reached"
+            );
+        }
+        let (at, gave_up) = check_until(&spec, &goals, &center, radius, 0.1, &options, m);
+        assert!(!gave_up);
+        assert_eq!(at, full);
+        let (_, gave_up) = check_until(&spec, &goals, &center, radius, 0.1, &options, m - 1);
+        assert!(gave_up);
     }
 
     /// One snap to the output grid moves a face by less than this.
