@@ -137,10 +137,12 @@ pub struct PlacedObstacle {
 /// through a via-point beside the sphere (above, below, left, right and the diagonals, at
 /// six distances, inside the Search box), else through that point and one beside the target,
 /// else through points off the home and off the target on the same side. The first with its hit share in range and every
-/// target reached wins; failing that, one within 0.05 of the range with every target reached;
-/// failing that, the placement whose detours reach the most targets (at least [`SHRINK_FROM`])
-/// with its E2 box shrunk, the face its missed targets lean towards moved in (at most
-/// [`MAX_E2_SHRINKS`] times, fresh targets each time). A target counts as reached only on a
+/// target reached wins; failing that, one within 0.05 of the range with every target reached.
+/// Only when every direction fails so, the placement of any direction whose detours reach the
+/// most targets (at least [`SHRINK_FROM`], hit share within 0.05 of the range) gets its E2
+/// box shrunk, the face its missed targets lean towards moved in (at most [`MAX_E2_SHRINKS`]
+/// times, fresh targets each time), so an arm with a clean placement in some direction keeps
+/// it. A target counts as reached only on a
 /// step free of collisions ([`run_path`]).
 ///
 /// # Errors
@@ -178,16 +180,49 @@ pub fn place_obstacle<R: Rng + ?Sized>(
         });
     }
     let mut reasons = Vec::new();
+    // The placement, over every direction, whose detours reach the most targets: shrunk for
+    // only when no direction passes as it is, so an arm with a clean placement keeps it.
+    let mut best: Option<Box<PlacedObstacle>> = None;
     for (axis, sign, span) in directions {
         match place_along(robot, model, e1, options, reach, (axis, sign, span), rng) {
             Ok(placed) => return Ok(placed),
-            Err(Placement::Failed(reason)) => reasons.push(format!(
-                "towards {}{}: {reason}",
-                if sign > 0.0 { '+' } else { '-' },
-                ['x', 'y', 'z'][axis]
-            )),
+            Err(Placement::Failed(reason, shrinkable)) => {
+                reasons.push(format!(
+                    "towards {}{}: {reason}",
+                    if sign > 0.0 { '+' } else { '-' },
+                    ['x', 'y', 'z'][axis]
+                ));
+                if let Some(p) = shrinkable {
+                    if best
+                        .as_ref()
+                        .is_none_or(|b| p.detour_success > b.detour_success)
+                    {
+                        best = Some(p);
+                    }
+                }
+            }
             Err(Placement::Error(e)) => return Err(e),
         }
+    }
+    // Failing every direction, the best placement with a smaller E2 box, checked again on
+    // fresh targets.
+    if let Some(placed) = best {
+        let (center, radius) = (placed.center, placed.radius);
+        let config = e1_config(options);
+        let mut tries = Vec::new();
+        let shrunk = shrink_for_detours(*placed, options.hit_share, &mut tries, |target| {
+            let Some(spec) = e2_spec(robot, model, e1, &config, center, radius, target)? else {
+                return Ok(None);
+            };
+            let goals = sample_box(&target, options.samples, rng);
+            Ok(Some(check_all(
+                &spec, &goals, &center, radius, scale, options,
+            )))
+        })?;
+        if let Some(placed) = shrunk {
+            return Ok(placed);
+        }
+        reasons.push(format!("shrinking the best: {}", tries.join("; ")));
     }
     Err(DeriveError::NoObstacle {
         file: file.to_path_buf(),
@@ -195,10 +230,38 @@ pub fn place_obstacle<R: Rng + ?Sized>(
     })
 }
 
+/// The E2 environment of the E1 task `e1` with a sphere at `center` of radius `r` and the
+/// Target box `target`; `None` when the home configuration touches the sphere (no episode
+/// would start legally).
+fn e2_spec(
+    robot: &Robot,
+    model: &CollisionModel,
+    e1: &Task,
+    config: &crate::EnvConfig,
+    center: Vector3<f64>,
+    r: f64,
+    target: Aabb,
+) -> Result<Option<Arc<EnvSpec>>, DeriveError> {
+    let obstacle = Obstacle::Sphere { center, radius: r };
+    let task = Task::new(robot, "e2", &e1.home, e1.search, target, Some(obstacle))?;
+    let spec = EnvSpec::new(robot.clone(), model.clone(), task, config.clone())?;
+    let mut scratch = CollisionScratch::default();
+    let check = check_configuration(
+        robot,
+        model,
+        spec.obstacles(),
+        &e1.home,
+        spec.ik_options(),
+        &mut scratch,
+    )
+    .map_err(crate::EnvError::from)?;
+    Ok(check.obstacle.is_none().then(|| Arc::new(spec)))
+}
+
 /// Why [`place_along`] placed no sphere.
 enum Placement {
-    /// No candidate passed, and why.
-    Failed(String),
+    /// No candidate passed, and why; the placement to shrink for, if one qualifies.
+    Failed(String, Option<Box<PlacedObstacle>>),
     /// The environment could not be built.
     Error(DeriveError),
 }
@@ -223,7 +286,7 @@ fn place_along<R: Rng + ?Sized>(
     let scale = obstacle_scale(options, reach);
     let h = e1.home_position(robot);
     let t = &e1.target;
-    let no = Placement::Failed;
+    let no = |reason: String| Placement::Failed(reason, None);
     let mut target = *t;
     let near = h[axis] + sign * NEAR_FACE * span;
     if sign > 0.0 {
@@ -237,25 +300,8 @@ fn place_along<R: Rng + ?Sized>(
     let [lo, hi] = options.hit_share;
     let mid = 0.5 * (lo + hi);
     let config = e1_config(options);
-    let build_in =
-        |center: Vector3<f64>, r: f64, target: Aabb| -> Result<Option<Arc<EnvSpec>>, DeriveError> {
-            let obstacle = Obstacle::Sphere { center, radius: r };
-            let task = Task::new(robot, "e2", &e1.home, e1.search, target, Some(obstacle))?;
-            let spec = EnvSpec::new(robot.clone(), model.clone(), task, config.clone())?;
-            // The home must be clear of the obstacle, or no episode starts legally.
-            let mut scratch = CollisionScratch::default();
-            let check = check_configuration(
-                robot,
-                model,
-                spec.obstacles(),
-                &e1.home,
-                spec.ik_options(),
-                &mut scratch,
-            )
-            .map_err(crate::EnvError::from)?;
-            Ok(check.obstacle.is_none().then(|| Arc::new(spec)))
-        };
-    let build = |center: Vector3<f64>, r: f64| build_in(center, r, target);
+    let build =
+        |center: Vector3<f64>, r: f64| e2_spec(robot, model, e1, &config, center, r, target);
     let hit_share = |o: &[PathOutcome]| {
         o.iter()
             .filter(|o| o.failure == Some(EndReason::Obstacle))
@@ -377,27 +423,15 @@ fn place_along<R: Rng + ?Sized>(
     if let Some(placed) = fallback {
         return Ok(placed);
     }
-    // Failing that, the best placement with a smaller E2 box, checked again on fresh targets.
-    if let Some(placed) = best {
-        let (center, radius) = (placed.center, placed.radius);
-        let shrunk = shrink_for_detours(placed, [lo, hi], &mut tries, |target| {
-            let Some(spec) = build_in(center, radius, target)? else {
-                return Ok(None);
-            };
-            let goals = sample_box(&target, options.samples, rng);
-            Ok(Some(check_all(
-                &spec, &goals, &center, radius, scale, options,
-            )))
-        })?;
-        if let Some(placed) = shrunk {
-            return Ok(placed);
-        }
-    }
-    Err(no(format!(
-        "no placement with a hit share in range has a detour for every one of {} targets: {}",
-        goals.len(),
-        tries.join("; ")
-    )))
+    Err(Placement::Failed(
+        format!(
+            "no placement with a hit share in range has a detour for every one of {} targets: \
+             {}",
+            goals.len(),
+            tries.join("; ")
+        ),
+        best.map(Box::new),
+    ))
 }
 
 /// Shrinks `placed`'s E2 Target box until its detours reach every target: each time the face
