@@ -179,31 +179,12 @@ pub fn place_obstacle<R: Rng + ?Sized>(
             ),
         });
     }
-    let mut reasons = Vec::new();
-    // The placement, over every direction, whose detours reach the most targets: shrunk for
-    // only when no direction passes as it is, so an arm with a clean placement keeps it.
-    let mut best: Option<Box<PlacedObstacle>> = None;
-    for (axis, sign, span) in directions {
-        match place_along(robot, model, e1, options, reach, (axis, sign, span), rng) {
-            Ok(placed) => return Ok(placed),
-            Err(Placement::Failed(reason, shrinkable)) => {
-                reasons.push(format!(
-                    "towards {}{}: {reason}",
-                    if sign > 0.0 { '+' } else { '-' },
-                    ['x', 'y', 'z'][axis]
-                ));
-                if let Some(p) = shrinkable {
-                    if best
-                        .as_ref()
-                        .is_none_or(|b| p.detour_success > b.detour_success)
-                    {
-                        best = Some(p);
-                    }
-                }
-            }
-            Err(Placement::Error(e)) => return Err(e),
-        }
-    }
+    let (mut reasons, best) = match over_directions(&directions, |d| {
+        place_along(robot, model, e1, options, reach, d, rng)
+    })? {
+        Chosen::Placed(placed) => return Ok(*placed),
+        Chosen::Failed { reasons, best } => (reasons, best),
+    };
     // Failing every direction, the best placement with a smaller E2 box, checked again on
     // fresh targets.
     if let Some(placed) = best {
@@ -228,6 +209,62 @@ pub fn place_obstacle<R: Rng + ?Sized>(
         file: file.to_path_buf(),
         reason: reasons.join("; "),
     })
+}
+
+/// What [`over_directions`] found.
+enum Chosen {
+    /// A direction's placement passed as it is.
+    Placed(Box<PlacedObstacle>),
+    /// None did: why, per direction, and the placement over all of them whose detours reach
+    /// the most targets (the one to shrink for), if any qualified.
+    Failed {
+        reasons: Vec<String>,
+        best: Option<Box<PlacedObstacle>>,
+    },
+}
+
+/// Tries `place` along each of `directions` in turn: the first placement that passes wins; a
+/// direction that fails only hands over its placement to shrink for, which is kept if its
+/// detours reach more targets than the best so far (the first of equals). Shrinking is thus
+/// left until every direction has failed, so an arm with a clean placement in some direction
+/// keeps it.
+///
+/// # Errors
+/// The first [`Placement::Error`].
+fn over_directions<F>(directions: &[(usize, f64, f64)], mut place: F) -> Result<Chosen, DeriveError>
+where
+    F: FnMut((usize, f64, f64)) -> Result<PlacedObstacle, Placement>,
+{
+    let mut reasons = Vec::new();
+    let mut best: Option<Box<PlacedObstacle>> = None;
+    for &(axis, sign, span) in directions {
+        match place((axis, sign, span)) {
+            Ok(placed) => return Ok(Chosen::Placed(Box::new(placed))),
+            Err(Placement::Failed(reason, shrinkable)) => {
+                reasons.push(format!(
+                    "towards {}{}: {reason}",
+                    if sign > 0.0 { '+' } else { '-' },
+                    ['x', 'y', 'z'][axis]
+                ));
+                if let Some(p) = shrinkable {
+                    if best
+                        .as_ref()
+                        .is_none_or(|b| p.detour_success > b.detour_success)
+                    {
+                        best = Some(p);
+                    }
+                }
+            }
+            Err(Placement::Error(e)) => return Err(e),
+        }
+    }
+    Ok(Chosen::Failed { reasons, best })
+}
+
+/// Whether a hit share is within 0.05 of the range `[lo, hi]`: a sphere that still blocks
+/// about the task's share (the screening and the checks draw different targets).
+fn near_range(share: f64, [lo, hi]: [f64; 2]) -> bool {
+    share >= lo - 0.05 && share <= hi + 0.05
 }
 
 /// The E2 environment of the E1 task `e1` with a sphere at `center` of radius `r` and the
@@ -408,7 +445,7 @@ fn place_along<R: Rng + ?Sized>(
         ));
         // A near miss of the hit share (the screening ran on fewer targets) with every detour
         // found is kept in case no placement passes exactly.
-        let near = placed.hit_share >= lo - 0.05 && placed.hit_share <= hi + 0.05;
+        let near = near_range(placed.hit_share, options.hit_share);
         if placed.detour_success >= 1.0 && near && fallback.is_none() {
             fallback = Some(placed);
         } else if near
@@ -453,7 +490,6 @@ fn shrink_for_detours<F>(
 where
     F: FnMut(Aabb) -> Result<Option<PlacedObstacle>, DeriveError>,
 {
-    let [lo, hi] = hit_share;
     for shrinks in 1..=MAX_E2_SHRINKS {
         let target = shrink_towards(&placed.task.target, &placed.missed, E2_SHRINK);
         let Some(mut next) = check(target)? else {
@@ -468,8 +504,7 @@ where
             next.hit_share,
             next.detour_success
         ));
-        let near = next.hit_share >= lo - 0.05 && next.hit_share <= hi + 0.05;
-        if !near {
+        if !near_range(next.hit_share, hit_share) {
             return Ok(None);
         }
         if next.detour_success >= 1.0 {
@@ -778,6 +813,84 @@ mod tests {
         .unwrap();
         assert!(out.is_none());
         assert_eq!(calls, 1);
+    }
+
+    /// A direction that fails with a placement to shrink for does not stop a later one that
+    /// passes as it is: the later one wins, and nothing is left to shrink.
+    #[test]
+    fn a_clean_placement_in_a_later_direction_beats_shrinking_an_earlier_one() {
+        let b = ur3_box();
+        let plane = b.min.x + 0.8 * (b.max.x - b.min.x);
+        let dirs = [(0, 1.0, 0.3), (1, -1.0, 0.2), (2, 1.0, 0.1)];
+        let mut tried = Vec::new();
+        let chosen = over_directions(&dirs, |(axis, sign, _)| {
+            tried.push((axis, sign));
+            match axis {
+                0 => Err(Placement::Failed(
+                    "misses".into(),
+                    Some(Box::new(placement(b, |p| p.x > plane))),
+                )),
+                1 => Ok(placement(b, |_| false)),
+                _ => panic!("tried past the passing direction"),
+            }
+        })
+        .unwrap();
+        assert_eq!(tried, [(0, 1.0), (1, -1.0)]);
+        let Chosen::Placed(p) = chosen else {
+            panic!("the clean placement was not chosen");
+        };
+        assert_eq!(p.detour_success, 1.0);
+        assert_eq!(p.shrinks, 0);
+    }
+
+    /// When every direction fails, the placement to shrink for is the one over all directions
+    /// whose detours reach the most targets (not the first direction's), and every direction's
+    /// reason is kept, named by its direction.
+    #[test]
+    fn failing_every_direction_hands_over_the_best_placement_of_all() {
+        let b = ur3_box();
+        let l = b.max.x - b.min.x;
+        // The first direction's detours miss the lattice points beyond 0.8·L (2 of 11 planes),
+        // the second's those beyond 0.9·L (1 of 11), so the second is better; the third has
+        // nothing to shrink for.
+        let planes = [b.min.x + 0.8 * l, b.min.x + 0.9 * l];
+        let dirs = [(0, 1.0, 0.3), (1, -1.0, 0.2), (2, 1.0, 0.1)];
+        let chosen = over_directions(&dirs, |(axis, _, _)| {
+            let shrinkable = planes
+                .get(axis)
+                .map(|&plane| Box::new(placement(b, |p| p.x > plane)));
+            Err(Placement::Failed(format!("reason {axis}"), shrinkable))
+        })
+        .unwrap();
+        let Chosen::Failed { reasons, best } = chosen else {
+            panic!("a failing direction passed");
+        };
+        assert_eq!(
+            reasons,
+            [
+                "towards +x: reason 0",
+                "towards -y: reason 1",
+                "towards +z: reason 2"
+            ]
+        );
+        let best = best.expect("a placement to shrink for");
+        let want = placement(b, |p| p.x > planes[1]).detour_success;
+        assert_eq!(best.detour_success, want);
+        assert!(want > placement(b, |p| p.x > planes[0]).detour_success);
+    }
+
+    /// The tolerance on the hit share is 0.05 on each side of the range.
+    #[test]
+    fn near_the_range_is_within_five_hundredths() {
+        for (share, near) in [
+            (0.151, true),
+            (0.149, false),
+            (0.449, true),
+            (0.451, false),
+            (0.3, true),
+        ] {
+            assert_eq!(near_range(share, [0.2, 0.4]), near, "{share}");
+        }
     }
 
     /// A check that gives up agrees with the full one: with the limit at the number of goals
