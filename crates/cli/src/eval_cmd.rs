@@ -1,8 +1,10 @@
 //! `armgym eval RUN_DIR [--targets 100] [--seed S] [--sample] [--actor auto|online|target]`:
 //! the thesis's prediction test (THESIS_CODE.md §2.3) on a trained run's newest checkpoint:
-//! `targets` fresh targets, one episode each, acting with the run's delivered policy by default —
-//! DDPG's and TD3's Polyak-averaged target actor (`--actor auto`), SAC's Polyak-averaged actor
-//! with its mean action (a SAC run from before SAC kept one: its trained actor's mean action) —
+//! `targets` fresh targets, one episode each, acting with the run's delivered policy by default
+//! (`--actor auto`) — the actor its validation chose (`policy/delivered.json`,
+//! [`armgym_rl::delivery`]), else DDPG's and TD3's Polyak-averaged target actor, SAC's
+//! Polyak-averaged actor with its mean action (a SAC run from before SAC kept one: its trained
+//! actor's mean action) —
 //! and the thesis's way one flag away: `--actor online` makes the trained actor act, `--sample`
 //! makes SAC sample its policy as SB3's `predict` default (`deterministic=False`) and the
 //! thesis's scripts did (the JSON's `"actor"` and `"actions"` say which acted); success rate =
@@ -36,8 +38,9 @@ pub struct EvalArgs {
     /// How the policy acts: its mean action, or with `--sample` as the thesis (SAC samples).
     #[command(flatten)]
     pub actions: ActionsArg,
-    /// Which actor acts: `auto` (the run's policy: the Polyak-averaged actor, DDPG/TD3's target
-    /// actor or SAC's averaged one), `online` (the trained actor, as the thesis) or `target`.
+    /// Which actor acts: `auto` (the run's policy: the actor its validation chose, else the
+    /// Polyak-averaged actor, DDPG/TD3's target actor or SAC's averaged one), `online` (the
+    /// trained actor, as the thesis) or `target`.
     #[arg(long, value_enum, default_value_t = ActorArg::Auto)]
     pub actor: ActorArg,
 }

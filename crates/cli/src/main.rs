@@ -13,6 +13,7 @@ mod bench_train;
 mod check_cmd;
 mod collision_cmd;
 mod csv;
+mod deliver_cmd;
 mod error;
 mod eval_cmd;
 mod files;
@@ -74,6 +75,9 @@ enum Command {
     Train(train_cmd::TrainArgs),
     /// The thesis's prediction test on a trained run (JSON, then a Markdown row).
     Eval(eval_cmd::EvalArgs),
+    /// Chooses the actor a trained run delivers (trained or averaged) on validation targets:
+    /// RUN_DIR/policy/delivered.json (`train` does it at the end of every run).
+    Deliver(deliver_cmd::DeliverArgs),
     /// One episode of a trained run towards one target (default: the thesis's static target):
     /// the end-effector path, its cubic B-spline smoothing (JSON), path.csv, bspline.csv and
     /// predict.svg.
@@ -142,6 +146,7 @@ fn main() -> ExitCode {
         Command::Check(args) => check_cmd::run(args, &mut out),
         Command::Train(args) => train_cmd::run(args, &mut out),
         Command::Eval(args) => eval_cmd::run(args, &mut out),
+        Command::Deliver(args) => deliver_cmd::run(args, &mut out),
         Command::Predict(args) => predict_cmd::run(args, &mut out),
         Command::View(args) => view_cmd::run(args, &mut out),
         Command::Plot(args) => plot::run(args, &mut out),

@@ -231,7 +231,8 @@ pub fn run(args: &TrainArgs, out: &mut dyn Write) -> anyhow::Result<()> {
 /// `--actor`: which of a trained agent's actors acts.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum ActorArg {
-    /// The actor the run delivers: the Polyak-averaged actor (DDPG's/TD3's target actor, SAC's
+    /// The actor the run delivers: the one its validation chose (policy/delivered.json,
+    /// `armgym deliver`), else the Polyak-averaged actor (DDPG's/TD3's target actor, SAC's
     /// averaged actor); a policy folder from before it was kept acts with its trained actor.
     #[default]
     Auto,
@@ -266,10 +267,19 @@ pub fn load(
     let (resolved, agent, acting) =
         run::load_policy_run(run_dir, actor.weights()).map_err(run_error)?;
     if actor == ActorArg::Auto {
-        let why = match (acting, agent.has_target_actor()) {
-            (armgym_rl::ActorWeights::Target, _) => "its Polyak-averaged actor",
-            (_, true) => "its trained actor: the policy folder has no actor_target.bpk",
-            (_, false) => "its only actor",
+        let validated = armgym_rl::delivery::read_delivery(run_dir)
+            .map_err(run_error)?
+            .is_some();
+        let why = match (acting, agent.has_target_actor(), validated) {
+            (armgym_rl::ActorWeights::Target, _, true) => {
+                "its Polyak-averaged actor, chosen on validation targets"
+            }
+            (armgym_rl::ActorWeights::Online, _, true) => {
+                "its trained actor, chosen on validation targets over the averaged one"
+            }
+            (armgym_rl::ActorWeights::Target, _, false) => "its Polyak-averaged actor",
+            (_, true, false) => "its trained actor: the policy folder has no actor_target.bpk",
+            (_, false, false) => "its only actor",
         };
         eprintln!(
             "armgym: {} acts with the {} actor ({why}; --actor online|target chooses)",

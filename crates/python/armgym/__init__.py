@@ -125,8 +125,9 @@ class Policy:
 def load_policy(run_dir: str | os.PathLike, actor: str = "auto") -> Policy:
     """The policy of a run directory written by ``armgym train`` (its newest checkpoint, else
     its final policy), loaded as ``armgym eval`` loads it. ``actor``: ``"auto"`` (the run's
-    delivered policy, ``armgym eval``'s default: the Polyak-averaged actor, DDPG/TD3's target
-    actor or SAC's averaged actor),
+    delivered policy, ``armgym eval``'s default: the actor its validation chose,
+    ``policy/delivered.json``, else the Polyak-averaged actor, DDPG/TD3's target actor or SAC's
+    averaged actor),
     ``"online"`` (the trained actor, as the thesis evaluated) or ``"target"``."""
     return Policy(_armgym.Policy.load(os.fspath(run_dir), actor))
 

@@ -27,8 +27,8 @@ pub struct PyPolicy {
 #[pymethods]
 impl PyPolicy {
     /// `Policy.load(run_dir, actor="auto")`: `actor` is `"auto"` (the run's delivered policy,
-    /// as `armgym eval`'s default: the Polyak-averaged actor, DDPG/TD3's target actor or SAC's
-    /// averaged actor), `"online"` (the trained actor, as the thesis evaluated) or `"target"`.
+    /// as `armgym eval`'s default: the actor its validation chose, `policy/delivered.json`,
+    /// else the Polyak-averaged actor, DDPG/TD3's target actor or SAC's averaged actor), `"online"` (the trained actor, as the thesis evaluated) or `"target"`.
     #[staticmethod]
     #[pyo3(signature = (run_dir, actor="auto"))]
     fn load(run_dir: PathBuf, actor: &str) -> PyResult<Self> {

@@ -102,6 +102,7 @@
 
 mod algorithms;
 mod buffers;
+pub mod delivery;
 mod error;
 mod goal_env;
 mod kernels;

@@ -168,7 +168,9 @@ pub fn set_threads(threads: usize) {
 }
 
 /// Trains a resolved experiment in `run_dir`, or resumes the run there when `resume`.
-/// A fresh run writes `config.toml` first.
+/// A fresh run writes `config.toml` first; a finished one ends by choosing the actor it
+/// delivers on validation targets ([`crate::delivery::deliver`]: `policy/delivered.json`, and
+/// the summary's `policy_actor`).
 ///
 /// The whole loop runs on a thread of rayon's global pool ([`set_threads`] sizes it), not on
 /// the caller's: each parallel section (the critic heads, the environments) is then split
@@ -255,7 +257,17 @@ fn train_on_this_thread(
         eval_env.as_mut(),
         checkpoint.as_deref(),
     )?;
-    Ok(trainer.train_with_hooks(hooks)?)
+    let mut summary = trainer.train_with_hooks(hooks)?;
+    drop(trainer);
+    // Which of its actors the run delivers, chosen on held-out validation targets
+    // (crate::delivery); the summary the trainer wrote said the averaged one.
+    if let Some(delivery) = crate::delivery::deliver(run_dir)? {
+        summary.policy_actor = Some(delivery.actor.clone());
+        let json = serde_json::to_vec_pretty(&summary).expect("summary serialises");
+        crate::record::write_atomic(&run_dir.join("summary.json"), &json)
+            .map_err(|e| RunError::Train(e.into()))?;
+    }
+    Ok(summary)
 }
 
 /// Loads the newest checkpoint's agent of a run directory, with its resolved experiment; a run
@@ -326,8 +338,9 @@ pub fn load_run(
 }
 
 /// Loads a run's agent as [`load_run`] does, with `actor` acting, or without one (`None`) the
-/// actor the run delivers ([`ActorWeights::delivered`]: DDPG's and TD3's target actor, SAC's
-/// averaged actor); returns which actor acts. A run whose checkpoint or policy folder predates
+/// actor the run delivers: the one its `policy/delivered.json` names (chosen on validation
+/// targets when training ended, [`crate::delivery`]), else [`ActorWeights::delivered`]
+/// (DDPG's and TD3's target actor, SAC's averaged actor); returns which actor acts. A run whose checkpoint or policy folder predates
 /// the averaged actor (no `actor_target.bpk`) delivers its trained actor, and the returned
 /// [`ActorWeights::Online`] says so; an explicit `Some(actor)` is exactly [`load_run`].
 ///
@@ -341,8 +354,14 @@ pub fn load_policy_run(
         let (resolved, agent) = load_run(run_dir, actor)?;
         return Ok((resolved, agent, actor));
     }
-    // Which actor a run delivers depends on its algorithm: read its configuration first (a
-    // second, cheap build of the agent), then whether its newest weights hold a target actor.
+    // The actor its validation chose (crate::delivery), where the run has one.
+    if let Some(delivery) = crate::delivery::read_delivery(run_dir)? {
+        let actor = delivery.weights().map_err(RunError::Config)?;
+        let (resolved, agent) = load_run(run_dir, actor)?;
+        return Ok((resolved, agent, actor));
+    }
+    // Else it depends on its algorithm: read its configuration first (a second, cheap build
+    // of the agent), then whether its newest weights hold a target actor.
     let (resolved, agent) = load_run(run_dir, ActorWeights::Online)?;
     let mut actor = ActorWeights::delivered(agent.has_target_actor());
     if actor == ActorWeights::Target {

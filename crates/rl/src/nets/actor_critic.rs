@@ -50,8 +50,9 @@ pub enum ActorWeights {
 }
 
 impl ActorWeights {
-    /// The actor a trained agent delivers as its policy: the averaged actor of an agent that
-    /// keeps one (DDPG, TD3 and SAC by default), whose prediction-test position error stays at
+    /// The actor a trained agent delivers as its policy before validation (a run's validation
+    /// may choose the trained actor instead: [`crate::delivery`]): the averaged actor of an
+    /// agent that keeps one (DDPG, TD3 and SAC by default), whose prediction-test position error stays at
     /// 1.6–2.3 mm over eleven UR3 E1 TD3 seeds against the trained actor's 2.7–7.3 mm
     /// (results/README.md; the thesis: 2.44 mm); else the only actor there is (SAC with
     /// `actor_average_tau = 0`: [`ActorWeights::Online`]).

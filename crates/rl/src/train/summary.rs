@@ -40,10 +40,11 @@ pub struct TrainSummary {
     /// Where this session's wall time went (absent in summaries written before it existed).
     #[serde(default)]
     pub time_breakdown: Option<TimeBreakdown>,
-    /// Which actor the run delivers as its policy (`"target"`: the Polyak-averaged actor of
-    /// DDPG, TD3 and SAC; `"online"` for SAC with `actor_average_tau = 0`:
-    /// [`crate::ActorWeights::delivered`]), the one `eval` and `predict` load by default
-    /// (absent in summaries written before it existed).
+    /// Which actor the run delivers as its policy, the one `eval` and `predict` load by
+    /// default: the trainer writes [`crate::ActorWeights::delivered`] (`"target"`: the
+    /// Polyak-averaged actor of DDPG, TD3 and SAC; `"online"` for SAC with
+    /// `actor_average_tau = 0`), and [`crate::run::train`] then the one validation chose
+    /// ([`crate::delivery`]). Absent in summaries written before it existed.
     #[serde(default)]
     pub policy_actor: Option<String>,
 }

@@ -100,8 +100,9 @@ fn training_table(report: &Report, table: Table, out: &mut String) {
 }
 
 /// The prediction table's policy cell of a group's delivered test: the averaged actor (DDPG's
-/// and TD3's target actor, SAC's averaged actor) or SAC's mean action, with counts when the
-/// group's runs differ (SAC runs trained before SAC kept an averaged actor).
+/// and TD3's target actor, SAC's averaged actor) or the trained actor (SAC: its mean action),
+/// with counts when the group's runs differ (runs whose validation chose the trained actor,
+/// SAC runs trained before SAC kept an averaged actor).
 fn delivered_label(runs: &[crate::report::runs::RunRecord]) -> String {
     use crate::state::Prediction;
     let averaged = runs
@@ -109,18 +110,18 @@ fn delivered_label(runs: &[crate::report::runs::RunRecord]) -> String {
         .filter(|r| r.delivered == Prediction::TargetActor)
         .count();
     let sac = runs.iter().any(|r| r.algorithm.starts_with("SAC"));
-    let name = if sac {
-        "averaged actor"
+    let (name, other) = if sac {
+        ("averaged actor", "mean action")
     } else {
-        "target actor"
+        ("target actor", "trained actor")
     };
     match averaged {
-        0 => "delivered: mean action".to_string(),
+        0 => format!("delivered: {other}"),
         n if n == runs.len() => format!("delivered: {name}"),
         n => {
             let count = |k: usize| format!("{k} run{}", if k == 1 { "" } else { "s" });
             format!(
-                "delivered: {name} ({}), mean action ({})",
+                "delivered: {name} ({}), {other} ({})",
                 count(n),
                 count(runs.len() - n)
             )

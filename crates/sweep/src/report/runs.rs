@@ -284,11 +284,22 @@ pub fn read_run(dir: &Path) -> Result<std::result::Result<RunRecord, String>> {
 }
 
 /// The prediction test of the policy the run in `dir` of `algorithm` (lower case) delivers, as
-/// `armgym eval` loads it by default: DDPG's and TD3's target actor; SAC's averaged actor
-/// where its policy folder holds one (`actor_target.bpk`), else its trained actor's mean
-/// action.
+/// `armgym eval` loads it by default: the actor its validation chose
+/// (`policy/delivered.json`, [`armgym_rl::delivery`]; the trained actor's test is the thesis's
+/// for DDPG and TD3, which act alike sampled or not, and the mean action's for SAC); else
+/// DDPG's and TD3's target actor, SAC's averaged actor where its policy folder holds one
+/// (`actor_target.bpk`), else SAC's trained actor's mean action. An unreadable
+/// `delivered.json` counts as none here; `armgym eval` names it.
 pub fn delivered_prediction(algorithm: &str, dir: &Path) -> Prediction {
-    Prediction::delivered(algorithm != "sac" || state::policy_has_average(dir) == Some(true))
+    let sac = algorithm == "sac";
+    if let Ok(Some(delivery)) = armgym_rl::delivery::read_delivery(dir) {
+        return match delivery.weights() {
+            Ok(armgym_rl::ActorWeights::Online) if sac => Prediction::MeanAction,
+            Ok(armgym_rl::ActorWeights::Online) => Prediction::Thesis,
+            _ => Prediction::TargetActor,
+        };
+    }
+    Prediction::delivered(!sac || state::policy_has_average(dir) == Some(true))
 }
 
 /// The learning curve of a `progress.csv` (header names looked up; incomplete rows skipped).

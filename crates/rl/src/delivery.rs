@@ -1,0 +1,301 @@
+//! The policy a trained run delivers (issue 19): of its two actors — the trained one and the
+//! Polyak-averaged one (DDPG's and TD3's target actor, SAC's averaged actor) — the one that
+//! does better on a held-out validation draw of targets, recorded in `policy/delivered.json`.
+//!
+//! Why validate instead of always taking the averaged actor: the average is the more precise
+//! actor on almost every run (1.5–2.5 mm against the trained actor's 2–9 mm on the 63 campaign
+//! runs that keep one), but it lags the trained actor by the last few hundred updates, and on
+//! one campaign run it kept a first move the trained actor had unlearnt late (Epson LS3 E2
+//! seed 1: 0.82 of the validation targets against 1.00, and 0.83 against 1.00 on the
+//! prediction test's). The validation targets are drawn with their own seed
+//! ([`VALIDATION_SEED`]), never the prediction test's (`armgym eval`'s 12345), so the choice
+//! never looks at the targets the run is tested on.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::algorithms::ActorWeights;
+use crate::goal_env::reach::ReachVecEnv;
+use crate::run::{env_spec, load_run, RunError};
+use crate::train::checkpoint::{latest_checkpoint, POLICY_DIR};
+use crate::train::evaluation::{evaluate, EvalActions, Scores};
+
+/// The file of a run's policy folder that names the delivered actor.
+pub const DELIVERY_FILE: &str = "delivered.json";
+
+/// Seed of the validation targets: not the prediction test's (12345) nor a training seed.
+pub const VALIDATION_SEED: u64 = 271_828;
+
+/// Validation targets, one episode each.
+pub const VALIDATION_TARGETS: usize = 200;
+
+/// One actor's figures on the validation targets.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ValidationScore {
+    /// Successful episodes.
+    pub successes: usize,
+    /// Successes / targets.
+    pub success_rate: f64,
+    /// Mean final distance to the target over the successful episodes (m); `None` without
+    /// successes.
+    pub mean_abs_position_error_per_success: Option<f64>,
+    /// Mean episode length over the successful episodes; `None` without successes.
+    pub mean_episode_length_per_success: Option<f64>,
+}
+
+impl ValidationScore {
+    /// The figures of a set of evaluated episodes.
+    pub fn of(scores: &Scores) -> Self {
+        let k = scores.successes;
+        let per = |sum: f64| (k > 0).then(|| sum / k as f64);
+        Self {
+            successes: k,
+            success_rate: k as f64 / scores.targets,
+            mean_abs_position_error_per_success: per(scores.ape),
+            mean_episode_length_per_success: per(scores.length),
+        }
+    }
+}
+
+/// Which actor a run delivers, and the validation that chose it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Delivery {
+    /// The delivered actor: `"online"` (the trained actor) or `"target"` (the averaged one).
+    pub actor: String,
+    /// The rule, in words.
+    pub rule: String,
+    /// Environment time steps of the weights validated (the run's final step).
+    pub num_timesteps: u64,
+    /// Seed of the validation targets.
+    pub seed: u64,
+    /// Number of validation targets.
+    pub targets: usize,
+    /// The trained actor's figures (its mean action for SAC).
+    pub online: ValidationScore,
+    /// The averaged actor's figures.
+    pub target: ValidationScore,
+}
+
+/// [`Delivery::rule`].
+pub const RULE: &str = "more successes on the validation targets; at equal successes the \
+                        smaller mean position error per success; at equal, the averaged actor";
+
+impl Delivery {
+    /// The delivered actor's weights.
+    pub fn weights(&self) -> Result<ActorWeights, String> {
+        match self.actor.as_str() {
+            "online" => Ok(ActorWeights::Online),
+            "target" => Ok(ActorWeights::Target),
+            other => Err(format!(
+                "key 'actor': expected \"online\" or \"target\", found {other:?}"
+            )),
+        }
+    }
+}
+
+/// The delivery rule ([`RULE`]) on two actors' figures on the same targets: the trained actor
+/// only where it succeeds more often, or as often and more precisely — so ties, and two actors
+/// that never succeed, go to the averaged actor.
+pub fn choose(online: &ValidationScore, target: &ValidationScore) -> ActorWeights {
+    use std::cmp::Ordering;
+    match online.successes.cmp(&target.successes) {
+        Ordering::Greater => ActorWeights::Online,
+        Ordering::Less => ActorWeights::Target,
+        Ordering::Equal => match (
+            online.mean_abs_position_error_per_success,
+            target.mean_abs_position_error_per_success,
+        ) {
+            (Some(o), Some(t)) if o < t => ActorWeights::Online,
+            _ => ActorWeights::Target,
+        },
+    }
+}
+
+/// `policy/delivered.json` of a run directory.
+pub fn delivery_file(run_dir: &Path) -> PathBuf {
+    run_dir.join(POLICY_DIR).join(DELIVERY_FILE)
+}
+
+/// The time step of the weights a run loads: its newest checkpoint's (`step_<N>`), else its
+/// final policy's (the summary's `total_timesteps`); `None` when neither says.
+fn weights_step(run_dir: &Path) -> Option<u64> {
+    if let Some(ckpt) = latest_checkpoint(run_dir) {
+        let name = ckpt.file_name()?.to_string_lossy().into_owned();
+        return name.strip_prefix("step_")?.parse().ok();
+    }
+    let text = std::fs::read_to_string(run_dir.join("summary.json")).ok()?;
+    let summary: serde_json::Value = serde_json::from_str(&text).ok()?;
+    summary.get("total_timesteps")?.as_u64()
+}
+
+/// The run's recorded delivery, if it has one that holds for the weights it loads: `None`
+/// without `policy/delivered.json` (a run trained before deliveries were validated, or one
+/// still training), or when the newest checkpoint is of another step than the one validated
+/// (a run resumed past its end, not yet finished).
+///
+/// # Errors
+/// A file that cannot be read or is not a delivery: a message naming it and the key.
+pub fn read_delivery(run_dir: &Path) -> Result<Option<Delivery>, RunError> {
+    let file = delivery_file(run_dir);
+    if !file.is_file() {
+        return Ok(None);
+    }
+    let bad = |e: String| RunError::Config(format!("{}: {e}", file.display()));
+    let text = std::fs::read_to_string(&file).map_err(|e| bad(format!("cannot read: {e}")))?;
+    let delivery: Delivery = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
+    delivery.weights().map_err(bad)?;
+    if latest_checkpoint(run_dir).is_some() && weights_step(run_dir) != Some(delivery.num_timesteps)
+    {
+        return Ok(None);
+    }
+    Ok(Some(delivery))
+}
+
+/// Whether `run_dir` holds a final policy (`policy/`), which only a run trained to its end has.
+///
+/// # Errors
+/// A message naming the directory when it has none.
+pub fn require_final_policy(run_dir: &Path) -> Result<(), RunError> {
+    if run_dir.join(POLICY_DIR).is_dir() {
+        return Ok(());
+    }
+    Err(RunError::Config(format!(
+        "{}: no final policy ({POLICY_DIR}/): a run delivers its policy once trained to the end",
+        run_dir.display()
+    )))
+}
+
+/// Validates a trained run's two actors on [`VALIDATION_TARGETS`] targets drawn with
+/// [`VALIDATION_SEED`], acting with their mean actions, chooses by [`choose`] and writes
+/// `policy/delivered.json` (atomically). `Ok(None)`, writing nothing, for an agent that keeps
+/// no averaged actor (SAC with `actor_average_tau = 0`) or weights from before it kept one
+/// (no `actor_target.bpk`): those deliver their only actor.
+///
+/// The figures equal `armgym eval RUN --actor online|target --seed 271828 --targets 200`'s.
+///
+/// # Errors
+/// A run without a final policy (`policy/`), or what [`load_run`] fails with.
+pub fn deliver(run_dir: &Path) -> Result<Option<Delivery>, RunError> {
+    require_final_policy(run_dir)?;
+    let (resolved, mut online) = load_run(run_dir, ActorWeights::Online)?;
+    let weights = match latest_checkpoint(run_dir) {
+        Some(ckpt) => ckpt.join("agent"),
+        None => run_dir.join(POLICY_DIR),
+    };
+    if !online.has_target_actor() || !weights.join(ActorWeights::Target.file()).is_file() {
+        return Ok(None);
+    }
+    let (_, mut target) = load_run(run_dir, ActorWeights::Target)?;
+    let spec = env_spec(&resolved).map_err(RunError::Config)?;
+    let score = |agent: &mut dyn crate::OffPolicyAlgorithm| {
+        let mut env = ReachVecEnv::new(spec.clone(), VALIDATION_TARGETS, VALIDATION_SEED);
+        evaluate(agent, &mut env, VALIDATION_SEED, EvalActions::Deterministic)
+            .map(|rows| ValidationScore::of(&Scores::of(&rows)))
+            .map_err(|e| RunError::Train(e.into()))
+    };
+    let online = score(online.as_mut())?;
+    let target = score(target.as_mut())?;
+    let num_timesteps = weights_step(run_dir).ok_or_else(|| {
+        RunError::Config(format!(
+            "{}: neither a checkpoint nor summary.json says the policy's time step",
+            run_dir.display()
+        ))
+    })?;
+    let delivery = Delivery {
+        actor: choose(&online, &target).name().to_string(),
+        rule: RULE.to_string(),
+        num_timesteps,
+        seed: VALIDATION_SEED,
+        targets: VALIDATION_TARGETS,
+        online,
+        target,
+    };
+    let json = serde_json::to_vec_pretty(&delivery).expect("a delivery serialises");
+    crate::record::write_atomic(&delivery_file(run_dir), &json)
+        .map_err(|e| RunError::Train(e.into()))?;
+    Ok(Some(delivery))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn score(successes: usize, error: Option<f64>) -> ValidationScore {
+        ValidationScore {
+            successes,
+            success_rate: successes as f64 / 200.0,
+            mean_abs_position_error_per_success: error,
+            mean_episode_length_per_success: error.map(|_| 5.0),
+        }
+    }
+
+    #[test]
+    fn more_successes_win_whatever_the_error() {
+        let precise = score(164, Some(0.0026));
+        let reliable = score(200, Some(0.0030));
+        assert_eq!(choose(&reliable, &precise), ActorWeights::Online);
+        assert_eq!(choose(&precise, &reliable), ActorWeights::Target);
+    }
+
+    #[test]
+    fn equal_successes_go_to_the_more_precise_and_ties_to_the_average() {
+        let a = score(200, Some(0.0017));
+        let b = score(200, Some(0.0045));
+        assert_eq!(choose(&a, &b), ActorWeights::Online);
+        assert_eq!(choose(&b, &a), ActorWeights::Target);
+        assert_eq!(choose(&a, &a), ActorWeights::Target);
+        let never = score(0, None);
+        assert_eq!(choose(&never, &never), ActorWeights::Target);
+    }
+
+    #[test]
+    fn scores_are_the_prediction_test_s_per_success_means() {
+        let rows = [
+            crate::train::evaluation::EpisodeRow {
+                success: true,
+                reward: -1.0,
+                length: 4,
+                distance: 0.002,
+            },
+            crate::train::evaluation::EpisodeRow {
+                success: false,
+                reward: -30.0,
+                length: 100,
+                distance: 0.3,
+            },
+            crate::train::evaluation::EpisodeRow {
+                success: true,
+                reward: -2.0,
+                length: 6,
+                distance: 0.004,
+            },
+        ];
+        let s = ValidationScore::of(&Scores::of(&rows));
+        assert_eq!(s.successes, 2);
+        assert!((s.success_rate - 2.0 / 3.0).abs() < 1e-15);
+        assert!((s.mean_abs_position_error_per_success.unwrap() - 0.003).abs() < 1e-15);
+        assert_eq!(s.mean_episode_length_per_success, Some(5.0));
+        let none = ValidationScore::of(&Scores::of(&rows[1..2]));
+        assert_eq!(none.mean_abs_position_error_per_success, None);
+    }
+
+    #[test]
+    fn a_delivery_names_one_of_the_two_actors() {
+        let mut d = Delivery {
+            actor: "target".into(),
+            rule: RULE.into(),
+            num_timesteps: 10,
+            seed: VALIDATION_SEED,
+            targets: VALIDATION_TARGETS,
+            online: score(1, Some(0.01)),
+            target: score(1, Some(0.01)),
+        };
+        assert_eq!(d.weights(), Ok(ActorWeights::Target));
+        d.actor = "best".into();
+        let err = d.weights().unwrap_err();
+        assert!(err.contains("'actor'") && err.contains("\"best\""), "{err}");
+    }
+}
