@@ -90,11 +90,13 @@ fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
 #[test]
 fn predict_static_target_json_files_and_the_thesis_fit() {
     let (run, summary) = run_dir();
-    // TD3 delivers its target actor, and predict acts with it by default.
-    assert_eq!(summary["policy_actor"], "target", "{summary}");
+    // The run delivers the actor its validation chose, and predict acts with it by default.
+    let delivery: Value =
+        serde_json::from_slice(&std::fs::read(run.join("policy/delivered.json")).unwrap()).unwrap();
+    assert_eq!(summary["policy_actor"], delivery["actor"], "{summary}");
     let run_s = run.display().to_string();
     let j = stdout_json(&armgym(&["predict", &run_s]));
-    assert_eq!(j["actor"], "target");
+    assert_eq!(j["actor"], delivery["actor"]);
 
     // The thesis's static target for UR3 E1 (THESIS_CODE §2.4).
     let target = point(&j["target"]);

@@ -661,9 +661,10 @@ fn a_sac_run_is_tested_the_thesis_s_way_and_as_delivered() {
     assert!(text(&st).contains("1 runs: done 1"), "{}", text(&st));
 
     // A run trained before SAC kept an averaged actor (no `actor_target.bpk` in its policy
-    // folder or checkpoint): done with the mean action as delivered, which `armgym eval` acts
-    // with by default and the report shows.
+    // folder or checkpoint, and so no validated delivery either): done with the mean action as
+    // delivered, which `armgym eval` acts with by default and the report shows.
     std::fs::remove_file(d.join("policy/actor_target.bpk")).unwrap();
+    std::fs::remove_file(d.join("policy/delivered.json")).unwrap();
     for c in std::fs::read_dir(d.join("checkpoints"))
         .into_iter()
         .flatten()
