@@ -1,6 +1,6 @@
-//! `armgym deliver RUN_DIR`: chooses the actor a trained run delivers — the trained one or the
-//! Polyak-averaged one, whichever does better on 200 validation targets of their own seed
-//! ([`armgym_rl::delivery`]) — and writes it to `RUN_DIR/policy/delivered.json`, which
+//! `armgym deliver RUN_DIR`: chooses the actor a trained run delivers — the Polyak-averaged
+//! one, unless the trained one succeeds on significantly more of 200 validation targets of
+//! their own seed ([`armgym_rl::delivery`]) — and writes it to `RUN_DIR/policy/delivered.json`, which
 //! `eval`, `predict`, `view` and the Python package then load by default. `armgym train`
 //! does this at the end of every run; this command does it for runs trained before it did.
 //! JSON on stdout: the delivery, or `{"actor": …, "validated": false}` for a run with only one
@@ -33,13 +33,17 @@ pub fn run(args: &DeliverArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             Some(delivery) => {
                 eprintln!(
                 "armgym deliver: {} delivers its {} actor ({} of {} validation targets against \
-                 the {} actor's {}; {})",
+                 the {} actor's {}; {} reached by the trained actor alone, {} by the averaged \
+                 one, sign test p = {:.3e}; {})",
                 args.run_dir.display(),
                 delivery.actor,
                 chosen(&delivery).successes,
                 delivery.targets,
                 if delivery.actor == "online" { "target" } else { "online" },
                 other(&delivery).successes,
+                delivery.online_only,
+                delivery.target_only,
+                delivery.p_value,
                 armgym_rl::delivery::delivery_file(&args.run_dir).display()
             );
                 serde_json::to_value(&delivery)?

@@ -1,7 +1,8 @@
 //! The actor a run delivers, chosen on validation targets (`policy/delivered.json`,
 //! `armgym_rl::delivery`): its figures are `armgym eval`'s on the same 200 targets, the rule
-//! picks the trained actor where the averaged one fails more often (the campaign's Epson LS3
-//! E2 seed 1, whose target actor leaves the Search box on its first step), `eval` follows the
+//! picks the trained actor where the averaged one fails significantly more often (the
+//! campaign's Epson LS3 E2 seed 1, whose target actor leaves the Search box on its first
+//! step) and keeps the averaged one otherwise, `eval` follows the
 //! file, a stale file is ignored and a bad one named, and `armgym train` writes it.
 
 mod common;
@@ -54,12 +55,23 @@ fn deliver(dir: &Path) -> Value {
     serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("{e}: {stdout}"))
 }
 
+/// The sign test's p-value computed another way than the library: each binomial term from
+/// log-factorials.
+fn binomial_tail(b: u64, c: u64) -> f64 {
+    let n = b + c;
+    let ln_fact = |m: u64| (1..=m).map(|i| (i as f64).ln()).sum::<f64>();
+    (b..=n)
+        .map(|k| (ln_fact(n) - ln_fact(k) - ln_fact(n - k) - n as f64 * 2f64.ln()).exp())
+        .sum::<f64>()
+        .min(1.0)
+}
+
 /// Checks a delivery against `armgym eval` on the validation targets, actor by actor, and the
 /// rule on those figures; returns the chosen actor.
 fn check_against_eval(dir: &Path, delivery: &Value) -> String {
     assert_eq!(delivery["seed"], 271_828);
     assert_eq!(delivery["targets"], 200);
-    let mut figures = Vec::new();
+    let mut successes = Vec::new();
     for actor in ["online", "target"] {
         let e = eval(
             dir,
@@ -76,17 +88,26 @@ fn check_against_eval(dir: &Path, delivery: &Value) -> String {
             d["mean_episode_length_per_success"],
             e["mean_episode_length_per_success"]
         );
-        figures.push((
-            e["successes"].as_u64().unwrap(),
-            e["mean_abs_position_error_per_success"].as_f64(),
-        ));
+        successes.push(e["successes"].as_u64().unwrap());
     }
-    let ((ko, eo), (kt, et)) = (figures[0], figures[1]);
-    let expected = if ko > kt || (ko == kt && matches!((eo, et), (Some(o), Some(t)) if o < t)) {
-        "online"
-    } else {
-        "target"
-    };
+    // The targets one actor alone reaches: their difference is the difference of the
+    // successes, and neither exceeds its actor's successes.
+    let (b, c) = (
+        delivery["online_only"].as_u64().unwrap(),
+        delivery["target_only"].as_u64().unwrap(),
+    );
+    assert_eq!(
+        b as i64 - c as i64,
+        successes[0] as i64 - successes[1] as i64
+    );
+    assert!(
+        b <= successes[0] && c <= successes[1] && b + c <= 200,
+        "{delivery}"
+    );
+    let p = binomial_tail(b, c);
+    let got = delivery["p_value"].as_f64().unwrap();
+    assert!((got - p).abs() <= 1e-9 * p.max(1e-300), "{got} against {p}");
+    let expected = if p < 0.05 { "online" } else { "target" };
     assert_eq!(delivery["actor"], expected, "{delivery}");
     expected.to_string()
 }

@@ -1,13 +1,16 @@
-//! The policy a trained run delivers (issue 19): of its two actors — the trained one and the
-//! Polyak-averaged one (DDPG's and TD3's target actor, SAC's averaged actor) — the one that
-//! does better on a held-out validation draw of targets, recorded in `policy/delivered.json`.
+//! The policy a trained run delivers (issue 19): the Polyak-averaged actor (DDPG's and TD3's
+//! target actor, SAC's averaged actor) unless the trained actor succeeds on significantly more
+//! of a held-out validation draw of targets, recorded in `policy/delivered.json`.
 //!
-//! Why validate instead of always taking the averaged actor: the average is the more precise
-//! actor on almost every run (1.5–2.5 mm against the trained actor's 2–9 mm on the 63 campaign
-//! runs that keep one), but it lags the trained actor by the last few hundred updates, and on
-//! one campaign run it kept a first move the trained actor had unlearnt late (Epson LS3 E2
-//! seed 1: 0.82 of the validation targets against 1.00, and 0.83 against 1.00 on the
-//! prediction test's). The validation targets are drawn with their own seed
+//! Why the averaged actor first: it is the more precise actor on almost every run (1.5–2.5 mm
+//! against the trained actor's 2–9 mm on the 63 campaign runs that keep one). Why validate at
+//! all: it lags the trained actor by the last few hundred updates, and on one campaign run it
+//! kept a first move the trained actor had unlearnt late (Epson LS3 E2 seed 1: 162 of 200
+//! validation targets against 200, and 0.83 against 1.00 on the prediction test's). Why a
+//! significance test rather than "more successes": a difference of one or two targets out of
+//! 200 is a draw, and flips either way on the test's targets. The test is the exact one-sided
+//! sign test on the targets where exactly one actor succeeds (McNemar's exact test; both
+//! actors run on the same targets). The validation targets are drawn with their own seed
 //! ([`VALIDATION_SEED`]), never the prediction test's (`armgym eval`'s 12345), so the choice
 //! never looks at the targets the run is tested on.
 
@@ -29,6 +32,9 @@ pub const VALIDATION_SEED: u64 = 271_828;
 
 /// Validation targets, one episode each.
 pub const VALIDATION_TARGETS: usize = 200;
+
+/// The trained actor is delivered where the sign test's p-value is below this.
+pub const SIGNIFICANCE: f64 = 0.05;
 
 /// One actor's figures on the validation targets.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -77,11 +83,19 @@ pub struct Delivery {
     pub online: ValidationScore,
     /// The averaged actor's figures.
     pub target: ValidationScore,
+    /// Validation targets only the trained actor reaches.
+    pub online_only: usize,
+    /// Validation targets only the averaged actor reaches.
+    pub target_only: usize,
+    /// The sign test's one-sided p-value of the trained actor succeeding more often
+    /// ([`sign_test_p`]).
+    pub p_value: f64,
 }
 
 /// [`Delivery::rule`].
-pub const RULE: &str = "more successes on the validation targets; at equal successes the \
-                        smaller mean position error per success; at equal, the averaged actor";
+pub const RULE: &str = "the averaged actor, unless the trained actor succeeds on significantly \
+                        more validation targets: exact one-sided sign test on the targets only \
+                        one of them reaches, p < 0.05";
 
 impl Delivery {
     /// The delivered actor's weights.
@@ -96,21 +110,32 @@ impl Delivery {
     }
 }
 
-/// The delivery rule ([`RULE`]) on two actors' figures on the same targets: the trained actor
-/// only where it succeeds more often, or as often and more precisely — so ties, and two actors
-/// that never succeed, go to the averaged actor.
-pub fn choose(online: &ValidationScore, target: &ValidationScore) -> ActorWeights {
-    use std::cmp::Ordering;
-    match online.successes.cmp(&target.successes) {
-        Ordering::Greater => ActorWeights::Online,
-        Ordering::Less => ActorWeights::Target,
-        Ordering::Equal => match (
-            online.mean_abs_position_error_per_success,
-            target.mean_abs_position_error_per_success,
-        ) {
-            (Some(o), Some(t)) if o < t => ActorWeights::Online,
-            _ => ActorWeights::Target,
-        },
+/// The exact one-sided sign test: the probability that of `online_only + target_only`
+/// targets reached by one actor alone, at least `online_only` would be the trained actor's if
+/// each were equally likely either actor's — `P(X ≥ online_only)`, `X ~ Binomial(n, 1/2)`.
+/// 1 when no target tells them apart.
+pub fn sign_test_p(online_only: usize, target_only: usize) -> f64 {
+    let n = online_only + target_only;
+    // pmf(k + 1) = pmf(k)·(n − k)/(k + 1) from pmf(0) = 2^−n; n is at most the 200
+    // validation targets, 2^−200 ≈ 6e−61, far from f64's underflow.
+    let mut pmf = 0.5f64.powi(n as i32);
+    let mut tail = 0.0;
+    for k in 0..=n {
+        if k >= online_only {
+            tail += pmf;
+        }
+        pmf *= (n - k) as f64 / (k + 1) as f64;
+    }
+    tail.min(1.0)
+}
+
+/// The delivery rule ([`RULE`]) on the two actors' outcomes on the same targets: the trained
+/// actor only where [`sign_test_p`] is below [`SIGNIFICANCE`], else the averaged actor.
+pub fn choose(online_only: usize, target_only: usize) -> ActorWeights {
+    if sign_test_p(online_only, target_only) < SIGNIFICANCE {
+        ActorWeights::Online
+    } else {
+        ActorWeights::Target
     }
 }
 
@@ -190,14 +215,19 @@ pub fn deliver(run_dir: &Path) -> Result<Option<Delivery>, RunError> {
     }
     let (_, mut target) = load_run(run_dir, ActorWeights::Target)?;
     let spec = env_spec(&resolved).map_err(RunError::Config)?;
-    let score = |agent: &mut dyn crate::OffPolicyAlgorithm| {
+    let episodes = |agent: &mut dyn crate::OffPolicyAlgorithm| {
         let mut env = ReachVecEnv::new(spec.clone(), VALIDATION_TARGETS, VALIDATION_SEED);
         evaluate(agent, &mut env, VALIDATION_SEED, EvalActions::Deterministic)
-            .map(|rows| ValidationScore::of(&Scores::of(&rows)))
             .map_err(|e| RunError::Train(e.into()))
     };
-    let online = score(online.as_mut())?;
-    let target = score(target.as_mut())?;
+    // Row i of both is target i: the same environment copies, reset with the same seed.
+    let online_rows = episodes(online.as_mut())?;
+    let target_rows = episodes(target.as_mut())?;
+    let pairs = || online_rows.iter().zip(&target_rows);
+    let online_only = pairs().filter(|(o, t)| o.success && !t.success).count();
+    let target_only = pairs().filter(|(o, t)| !o.success && t.success).count();
+    let online = ValidationScore::of(&Scores::of(&online_rows));
+    let target = ValidationScore::of(&Scores::of(&target_rows));
     let num_timesteps = weights_step(run_dir).ok_or_else(|| {
         RunError::Config(format!(
             "{}: neither a checkpoint nor summary.json says the policy's time step",
@@ -205,13 +235,16 @@ pub fn deliver(run_dir: &Path) -> Result<Option<Delivery>, RunError> {
         ))
     })?;
     let delivery = Delivery {
-        actor: choose(&online, &target).name().to_string(),
+        actor: choose(online_only, target_only).name().to_string(),
         rule: RULE.to_string(),
         num_timesteps,
         seed: VALIDATION_SEED,
         targets: VALIDATION_TARGETS,
         online,
         target,
+        online_only,
+        target_only,
+        p_value: sign_test_p(online_only, target_only),
     };
     let json = serde_json::to_vec_pretty(&delivery).expect("a delivery serialises");
     crate::record::write_atomic(&delivery_file(run_dir), &json)
@@ -233,22 +266,35 @@ mod tests {
     }
 
     #[test]
-    fn more_successes_win_whatever_the_error() {
-        let precise = score(164, Some(0.0026));
-        let reliable = score(200, Some(0.0030));
-        assert_eq!(choose(&reliable, &precise), ActorWeights::Online);
-        assert_eq!(choose(&precise, &reliable), ActorWeights::Target);
+    fn the_sign_test_is_the_binomial_tail() {
+        // Closed forms: P(X ≥ b) for X ~ Bin(b + c, 1/2).
+        assert_eq!(sign_test_p(0, 0), 1.0);
+        assert_eq!(sign_test_p(5, 0), 1.0 / 32.0);
+        assert_eq!(sign_test_p(4, 0), 1.0 / 16.0);
+        assert!((sign_test_p(6, 1) - 8.0 / 128.0).abs() < 1e-16);
+        assert!((sign_test_p(1, 1) - 0.75).abs() < 1e-16);
+        assert!((sign_test_p(0, 3) - 1.0).abs() < 1e-16);
+        // Exact rationals (Python: Fraction(sum(comb(n, k) for k in range(b, n + 1)), 2**n)).
+        let close = |got: f64, want: f64| (got - want).abs() <= 1e-13 * want;
+        assert!(close(sign_test_p(38, 0), 0.5f64.powi(38)));
+        assert!(close(sign_test_p(12, 8), 0.251_722_335_815_429_7));
+        // n = 200, the most 200 validation targets can tell apart: no overflow or underflow.
+        assert!(close(sign_test_p(100, 100), 0.528_174_239_504_628_2));
+        assert!(close(sign_test_p(120, 80), 0.002_842_577_998_375_152_7));
+        assert!(close(sign_test_p(200, 0), 6.223_015_277_861_142e-61));
     }
 
     #[test]
-    fn equal_successes_go_to_the_more_precise_and_ties_to_the_average() {
-        let a = score(200, Some(0.0017));
-        let b = score(200, Some(0.0045));
-        assert_eq!(choose(&a, &b), ActorWeights::Online);
-        assert_eq!(choose(&b, &a), ActorWeights::Target);
-        assert_eq!(choose(&a, &a), ActorWeights::Target);
-        let never = score(0, None);
-        assert_eq!(choose(&never, &never), ActorWeights::Target);
+    fn the_trained_actor_needs_significantly_more_successes() {
+        // Epson LS3 E2 seed 1 of the campaign: 38 targets only the trained actor reaches.
+        assert_eq!(choose(38, 0), ActorWeights::Online);
+        assert_eq!(choose(5, 0), ActorWeights::Online);
+        // One or two targets, or an even split, are a draw: the averaged actor stays.
+        assert_eq!(choose(4, 0), ActorWeights::Target);
+        assert_eq!(choose(2, 1), ActorWeights::Target);
+        assert_eq!(choose(6, 1), ActorWeights::Target);
+        assert_eq!(choose(0, 0), ActorWeights::Target);
+        assert_eq!(choose(0, 30), ActorWeights::Target);
     }
 
     #[test]
@@ -292,6 +338,9 @@ mod tests {
             targets: VALIDATION_TARGETS,
             online: score(1, Some(0.01)),
             target: score(1, Some(0.01)),
+            online_only: 0,
+            target_only: 0,
+            p_value: 1.0,
         };
         assert_eq!(d.weights(), Ok(ActorWeights::Target));
         d.actor = "best".into();
