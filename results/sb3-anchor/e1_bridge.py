@@ -11,7 +11,8 @@ MultiInputPolicy on the dict observation, one torch thread. After training, the 
 by a fresh environment seeded 12345, and the same with SB3's target actor; the mean reward,
 length and final distance over the successful episodes, divided by 100.
 
-Usage: python e1_bridge.py SEED STEPS OUTDIR [SERVER]   (see README.md beside this file)
+Usage: python e1_bridge.py SEED STEPS OUTDIR [SERVER] [EXPERIMENT]   (see README.md beside this
+file; EXPERIMENT, relative to the checkout, defaults to UR3 E1 TD3)
 """
 import os, sys, time, csv, json
 import numpy as np
@@ -29,6 +30,7 @@ EXPERIMENT = "experiments/ur3_e1_td3.toml"
 
 seed, steps, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
 server = sys.argv[4] if len(sys.argv) > 4 else SERVER
+EXPERIMENT = sys.argv[5] if len(sys.argv) > 5 else EXPERIMENT
 os.makedirs(out, exist_ok=True)
 env = Monitor(Bridge(server, seed, EXPERIMENT))
 model = TD3("MultiInputPolicy", env, **published(seed))
