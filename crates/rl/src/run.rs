@@ -340,9 +340,10 @@ pub fn load_run(
 /// Loads a run's agent as [`load_run`] does, with `actor` acting, or without one (`None`) the
 /// actor the run delivers: the one its `policy/delivered.json` names (chosen on validation
 /// targets when training ended, [`crate::delivery`]), else [`ActorWeights::delivered`]
-/// (DDPG's and TD3's target actor, SAC's averaged actor); returns which actor acts. A run whose checkpoint or policy folder predates
-/// the averaged actor (no `actor_target.bpk`) delivers its trained actor, and the returned
-/// [`ActorWeights::Online`] says so; an explicit `Some(actor)` is exactly [`load_run`].
+/// (DDPG's and TD3's target actor, SAC's averaged actor); returns which actor acts. A run
+/// whose checkpoint or policy folder predates the averaged actor (no `actor_target.bpk`)
+/// delivers its trained actor, and the returned [`ActorWeights::Online`] says so; an explicit
+/// `Some(actor)` is exactly [`load_run`].
 ///
 /// # Errors
 /// As [`load_run`].
