@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{armgym, root, temp_dir};
+use common::{armgym, root, temp_dir, with_sets};
 
 use serde_json::Value;
 use std::process::Output;
@@ -80,21 +80,12 @@ fn tiny_sac(name: &str, extra: &[&str]) -> (String, Value, String) {
             .display()
             .to_string(),
     );
-    let mut args = vec!["train", &exp, "--steps", "300", "--out", &dir_s];
-    for set in [
-        "training.eval_every=0",
-        "training.log_interval=2",
-        "training.threads=1",
-        "agent.batch_size=32",
-        "agent.net_arch={ hidden = [32, 32], activation = \"relu\" }",
-        "environment.ik.preset=\"fast\"",
-        "logging.tensorboard=false",
-    ]
-    .iter()
-    .chain(extra)
-    {
-        args.extend(["--set", set]);
-    }
+    let mut sets = vec!["training.eval_every=0", "training.log_interval=2"];
+    sets.extend_from_slice(extra);
+    let args = with_sets(
+        vec!["train", &exp, "--steps", "300", "--out", &dir_s],
+        &sets,
+    );
     let (summary, train_note) = ok(&armgym(&args));
     let summary: Value = serde_json::from_str(&summary).unwrap_or_else(|e| panic!("{e}"));
     let written: Value =

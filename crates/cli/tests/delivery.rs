@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{command, input_error, ok_stdout, path_str, root, temp_dir};
+use common::{command, input_error, ok_stdout, path_str, root, temp_dir, with_sets};
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -187,29 +187,17 @@ fn train_ends_by_delivering() {
     let dir = temp_dir("train-delivers");
     let dir_s = dir.display().to_string();
     let exp = root().join("experiments/ur3_e1_td3.toml");
-    let mut args = vec![
-        "train".to_string(),
-        exp.display().to_string(),
-        "--steps".into(),
-        "400".into(),
-        "--out".into(),
-        dir_s.clone(),
-    ];
-    for set in [
-        "training.eval_every=0",
-        "training.log_interval=2",
-        "training.checkpoint_every=200",
-        "training.threads=1",
-        "agent.batch_size=32",
-        "agent.learning_starts=100",
-        "agent.net_arch={ hidden = [32, 32], activation = \"relu\" }",
-        "environment.ik.preset=\"fast\"",
-        "logging.tensorboard=false",
-        "logging.view=false",
-    ] {
-        args.extend(["--set".to_string(), set.to_string()]);
-    }
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let exp_s = exp.display().to_string();
+    let args = with_sets(
+        vec!["train", &exp_s, "--steps", "400", "--out", &dir_s],
+        &[
+            "training.eval_every=0",
+            "training.log_interval=2",
+            "training.checkpoint_every=200",
+            "agent.learning_starts=100",
+            "logging.view=false",
+        ],
+    );
     let summary: Value = serde_json::from_str(&ok_stdout(&armgym(&args))).unwrap();
     let file = dir.join("policy/delivered.json");
     let delivery: Value = serde_json::from_slice(&std::fs::read(&file).unwrap()).unwrap();

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{armgym, root, temp_dir};
+use common::{armgym, root, temp_dir, with_sets};
 
 use armgym_trajectory::{BSpline, KnotMethod};
 use serde_json::Value;
@@ -33,27 +33,21 @@ fn run_dir() -> &'static (PathBuf, Value) {
         let experiment = root().join("experiments/ur3_e1_td3.toml");
         let dir_s = dir.display().to_string();
         let exp_s = experiment.display().to_string();
-        let mut args = vec![
-            "train",
-            exp_s.as_str(),
-            "--steps",
-            "300",
-            "--out",
-            dir_s.as_str(),
-        ];
-        for set in [
-            "training.eval_every=150",
-            "training.eval_episodes=2",
-            "training.log_interval=2",
-            "training.threads=1",
-            "agent.batch_size=32",
-            "agent.net_arch={ hidden = [32, 32], activation = \"relu\" }",
-            "environment.ik.preset=\"fast\"",
-            "logging.tensorboard=false",
-        ] {
-            args.push("--set");
-            args.push(set);
-        }
+        let args = with_sets(
+            vec![
+                "train",
+                exp_s.as_str(),
+                "--steps",
+                "300",
+                "--out",
+                dir_s.as_str(),
+            ],
+            &[
+                "training.eval_every=150",
+                "training.eval_episodes=2",
+                "training.log_interval=2",
+            ],
+        );
         let summary = stdout_json(&armgym(&args));
         (dir, summary)
     })

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{armgym, input_error, path_str as s, robots, temp_dir};
+use common::{armgym, input_error, path_str as s, robots, temp_dir, with_sets};
 
 /// A copy of the UR3 file without its tasks and homes: `--write` adds both tasks and the
 /// derived home after the file's own text, keeps the comments, and the file reads back with them; the JSON summary has
@@ -139,26 +139,14 @@ fn train_derives_a_missing_task_and_records_it() {
     std::fs::write(&file, format!("{}{}", &src[..cut], &src[collision..tasks])).unwrap();
     let run = dir.join("run");
     let robot = format!("robot.file=\"{}\"", file.display());
-    let mut args = vec![
-        "train",
-        "--steps",
-        "200",
-        "--out",
-        s(&run),
-        "--set",
-        robot.as_str(),
-    ];
-    for set in [
-        "training.eval_every=0",
-        "training.threads=1",
-        "agent.learning_starts=100",
-        "agent.batch_size=32",
-        "agent.net_arch={ hidden = [32, 32], activation = \"relu\" }",
-        "environment.ik.preset=\"fast\"",
-        "logging.tensorboard=false",
-    ] {
-        args.extend(["--set", set]);
-    }
+    let args = with_sets(
+        vec!["train", "--steps", "200", "--out", s(&run)],
+        &[
+            robot.as_str(),
+            "training.eval_every=0",
+            "agent.learning_starts=100",
+        ],
+    );
     let o = armgym(&args);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");

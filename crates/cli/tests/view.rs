@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{armgym, input_error, ok_stdout, path_str, robot_file, root, temp_dir};
+use common::{armgym, input_error, ok_stdout, path_str, robot_file, root, temp_dir, with_sets};
 
 use armgym_kinematics::{fk, load_robot};
 use serde_json::Value;
@@ -219,28 +219,22 @@ fn bad_input_exits_2_naming_what_is_wrong() {
 fn train(dir: &Path, view: bool) -> Value {
     let experiment = root().join("experiments/ur3_e1_td3.toml");
     let logging = format!("logging.view={view}");
-    let mut args = vec![
-        "train",
-        path_str(&experiment),
-        "--steps",
-        "200",
-        "--out",
-        path_str(dir),
-    ];
-    for set in [
-        "training.eval_every=0",
-        "training.eval_episodes=2",
-        "training.threads=1",
-        "agent.batch_size=32",
-        "agent.learning_starts=100",
-        "agent.net_arch={ hidden = [32, 32], activation = \"relu\" }",
-        "environment.ik.preset=\"fast\"",
-        "logging.tensorboard=false",
-        logging.as_str(),
-    ] {
-        args.push("--set");
-        args.push(set);
-    }
+    let args = with_sets(
+        vec![
+            "train",
+            path_str(&experiment),
+            "--steps",
+            "200",
+            "--out",
+            path_str(dir),
+        ],
+        &[
+            "training.eval_every=0",
+            "training.eval_episodes=2",
+            "agent.learning_starts=100",
+            logging.as_str(),
+        ],
+    );
     json(&armgym(&args))
 }
 

@@ -115,3 +115,22 @@ pub fn input_error(o: &Output, needles: &[&str]) {
     }
     assert!(!err.contains("panicked"), "{err}");
 }
+
+/// The settings that make a training run of an end-to-end test small and quick: one thread,
+/// minibatches of 32, a [32, 32] network, the fast IK preset and no TensorBoard files. Tests add
+/// what they need on top (`with_sets`).
+pub const TINY_RUN: [&str; 5] = [
+    "training.threads=1",
+    "agent.batch_size=32",
+    "agent.net_arch={ hidden = [32, 32], activation = \"relu\" }",
+    "environment.ik.preset=\"fast\"",
+    "logging.tensorboard=false",
+];
+
+/// `args` followed by `--set S` for every setting of [`TINY_RUN`] and then of `extra`.
+pub fn with_sets<'a>(mut args: Vec<&'a str>, extra: &[&'a str]) -> Vec<&'a str> {
+    for set in TINY_RUN.iter().copied().chain(extra.iter().copied()) {
+        args.extend(["--set", set]);
+    }
+    args
+}
