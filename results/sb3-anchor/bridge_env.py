@@ -1,5 +1,5 @@
 """The Gymnasium side of armgym's stdio protocol (`armgym_env::stdio`): one armgym environment
-in a child process (`stdio_server EXPERIMENT SEED`), as a goal-conditioned `gym.Env` with the
+in a child process (`stdio_server EXPERIMENT SEED [INDEX]`), as a goal-conditioned `gym.Env` with the
 dict observation (observation = p, v; achieved_goal = p; desired_goal = target).
 A test tool, not part of armgym."""
 import os, subprocess
@@ -11,12 +11,12 @@ SERVER = os.path.join(ROOT, "target/release/examples/stdio_server")
 
 
 class Bridge(gym.Env):
-    def __init__(self, server, seed, experiment):
+    def __init__(self, server, seed, experiment, index=0):
         b = spaces.Box(-10, 10, (3,), np.float32)
         self.action_space = spaces.Box(-1, 1, (3,), np.float32)
         self.observation_space = spaces.Dict({"observation": spaces.Box(-10, 10, (6,), np.float32),
                                               "achieved_goal": b, "desired_goal": b})
-        self.proc = subprocess.Popen([server, os.path.join(ROOT, experiment), str(seed)],
+        self.proc = subprocess.Popen([server, os.path.join(ROOT, experiment), str(seed), str(index)],
                                      stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1,
                                      cwd=ROOT)
 
@@ -27,6 +27,17 @@ class Bridge(gym.Env):
         if not reply or reply[0] == "error:":
             raise RuntimeError(f"server: {' '.join(reply)} (request {line!r})")
         return [float(x) for x in reply]
+
+    def observe(self):
+        """The current state without a reset: on a fresh server, copy INDEX's first episode."""
+        r = self._call("observe")
+        return self._obs(r), {"is_success": bool(r[12])}
+
+    def close(self):
+        if self.proc.poll() is None:
+            self.proc.stdin.write("quit\n")
+            self.proc.stdin.close()
+            self.proc.wait()
 
     @staticmethod
     def _obs(v):
@@ -55,14 +66,22 @@ def published(seed):
                 action_noise=NormalActionNoise(np.zeros(3), 0.1 * np.ones(3)), seed=seed, device="cpu")
 
 
-def prediction_test(act, experiment, server=SERVER, n=100, seed=12345):
+def prediction_test(act, experiment, server=SERVER, n=100, seed=12345, as_armgym_eval=False):
     """THESIS_CODE.md §2.3's prediction test of a policy `act(obs) -> action`: `n` episodes on
     targets drawn by a fresh environment of `experiment` seeded `seed`; the success rate, and the
-    mean reward, length and final distance summed over the successful episodes, divided by `n`."""
-    env = Bridge(server, seed, experiment)
+    mean reward, length and final distance summed over the successful episodes, divided by `n`.
+    By default the `n` targets are one environment's first `n` episodes; with `as_armgym_eval`
+    they are the first episode of copies 0…n−1 (a server each), the targets `armgym eval --seed
+    SEED --targets N` tests, so that the two libraries' policies meet the same targets."""
+    env = None if as_armgym_eval else Bridge(server, seed, experiment)
     succ = rew = length = ape = 0.0
-    for _ in range(n):
-        obs, _ = env.reset()
+    failed = []
+    for i in range(n):
+        if as_armgym_eval:
+            env = Bridge(server, seed, experiment, index=i)
+            obs, _ = env.observe()
+        else:
+            obs, _ = env.reset()
         total, steps, done = 0.0, 0, False
         while not done:
             obs, r, term, trunc, info = env.step(act(obs))
@@ -70,5 +89,11 @@ def prediction_test(act, experiment, server=SERVER, n=100, seed=12345):
         if info["is_success"]:
             succ += 1; rew += total; length += steps
             ape += float(np.linalg.norm(obs["achieved_goal"] - obs["desired_goal"]))
+        else:
+            failed.append(i)
+        if as_armgym_eval:
+            env.close()
+    if not as_armgym_eval:
+        env.close()
     return {"success_rate": succ / n, "mean_reward": rew / n, "mean_episode_length": length / n,
-            "mean_abs_position_error": ape / n}
+            "mean_abs_position_error": ape / n, "failed_targets": failed}

@@ -8,6 +8,7 @@
 //! | request | reply |
 //! |---|---|
 //! | `reset` | the [`OBS_LEN`] observation values, then `is_success` (0/1) |
+//! | `observe` | the same for the current state, without a reset (after [`Env::new`], the episode it drew: the first target of the environment's stream) |
 //! | `step ax ay az` | [`OBS_LEN`] observation values, reward, terminated, truncated, is_success (0/1) |
 //! | `quit`, or end of input | — (serving ends) |
 //!
@@ -38,8 +39,12 @@ pub fn serve<R: BufRead, W: Write>(
         reply.clear();
         let mut words = line.split_whitespace();
         match words.next() {
-            Some("reset") => {
-                let obs = env.reset();
+            Some(request @ ("reset" | "observe")) => {
+                let obs = if request == "reset" {
+                    env.reset()
+                } else {
+                    env.observation()
+                };
                 push_obs(&mut reply, &obs);
                 let success = distance(env) < env.spec().config().success_distance;
                 let _ = write!(reply, "{}", u8::from(success));

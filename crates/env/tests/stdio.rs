@@ -52,3 +52,40 @@ fn replies_are_the_environment_stepped_directly() {
     let again = env.reset();
     assert_eq!(&numbers(lines[8])[..12], &again[..]);
 }
+
+/// `observe` answers the current state without a reset: on a fresh server of copy `i` that is
+/// copy `i`'s first episode in a [`VecEnv`] of the same seed (the target `armgym eval` gives
+/// row `i`), and after a step it is that step's observation.
+#[test]
+fn observe_is_the_current_state_and_a_fresh_copy_is_the_vec_envs_first_episode() {
+    use armgym_env::{VecEnv, OBS_LEN};
+    let s = spec("ur3", EnvConfig::for_task("e1"));
+    let n = 3;
+    let vec_env = VecEnv::new(s.clone(), n, 12345);
+    let mut first = vec![0.0f32; n * OBS_LEN];
+    vec_env.observe(&mut first).unwrap();
+    for i in 0..n {
+        let mut out = Vec::new();
+        let input = "observe\nstep 0.5 -0.5 0.25\nobserve\nreset\n";
+        serve(
+            &mut Env::new(s.clone(), 12345, i as u64),
+            input.as_bytes(),
+            &mut out,
+        )
+        .unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let lines: Vec<Vec<f32>> = text.lines().map(numbers).collect();
+        assert_eq!(
+            &lines[0][..OBS_LEN],
+            &first[i * OBS_LEN..(i + 1) * OBS_LEN],
+            "copy {i}"
+        );
+        assert_eq!(
+            &lines[2][..OBS_LEN],
+            &lines[1][..OBS_LEN],
+            "copy {i}: after the step"
+        );
+        // A reset draws the stream's next target: another goal than the first.
+        assert_ne!(&lines[3][9..12], &lines[0][9..12], "copy {i}");
+    }
+}
