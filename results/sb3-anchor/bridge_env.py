@@ -97,3 +97,22 @@ def prediction_test(act, experiment, server=SERVER, n=100, seed=12345, as_armgym
         env.close()
     return {"success_rate": succ / n, "mean_reward": rew / n, "mean_episode_length": length / n,
             "mean_abs_position_error": ape / n, "failed_targets": failed}
+
+
+def training_metrics(rows, criterion):
+    """THESIS_CODE.md §2.2 on logged rows (SB3's `progress.csv`, every 10 episodes; armgym's has
+    the same columns): rows, share of rows at `criterion`, highest and final rolling success,
+    the last step, and from the first row at the criterion on its step and the mean
+    `ep_rew_mean` and `ep_len_mean`."""
+    rows = [r for r in rows if r.get("rollout/success_rate")]
+    sr = [float(r["rollout/success_rate"]) for r in rows]
+    first = next((i for i, s in enumerate(sr) if s >= criterion), None)
+    out = {"rows": len(rows), "fraction_at_criterion": sum(s >= criterion for s in sr) / len(rows),
+           "max_success": max(sr), "final_success": sr[-1],
+           "total_timesteps": int(float(rows[-1]["time/total_timesteps"]))}
+    if first is not None:
+        after = rows[first:]
+        out["first_step_at_criterion"] = int(float(rows[first]["time/total_timesteps"]))
+        out["mean_reward_from_criterion"] = float(np.mean([float(r["rollout/ep_rew_mean"]) for r in after]))
+        out["mean_length_from_criterion"] = float(np.mean([float(r["rollout/ep_len_mean"]) for r in after]))
+    return out

@@ -36,25 +36,9 @@ from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.logger import configure
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bridge_env import Bridge, SERVER, published, prediction_test
+from bridge_env import Bridge, SERVER, published, prediction_test, training_metrics
 
 CRITERION = 0.80
-
-
-def training_metrics(rows):
-    """THESIS_CODE.md §2.2 on SB3's logged rows (every 10 episodes)."""
-    rows = [r for r in rows if r.get("rollout/success_rate")]
-    sr = [float(r["rollout/success_rate"]) for r in rows]
-    first = next((i for i, s in enumerate(sr) if s >= CRITERION), None)
-    out = {"rows": len(rows), "fraction_at_criterion": sum(s >= CRITERION for s in sr) / len(rows),
-           "max_success": max(sr), "final_success": sr[-1],
-           "total_timesteps": int(rows[-1]["time/total_timesteps"])}
-    if first is not None:
-        after = rows[first:]
-        out["first_step_at_criterion"] = int(rows[first]["time/total_timesteps"])
-        out["mean_reward_from_criterion"] = float(np.mean([float(r["rollout/ep_rew_mean"]) for r in after]))
-        out["mean_length_from_criterion"] = float(np.mean([float(r["rollout/ep_len_mean"]) for r in after]))
-    return out
 
 
 def read_rows(out):
@@ -63,9 +47,8 @@ def read_rows(out):
 
 if sys.argv[1] == "--metrics":
     for d in sys.argv[2:]:
-        print(json.dumps({"run": d, **training_metrics(read_rows(d))}), flush=True)
+        print(json.dumps({"run": d, **training_metrics(read_rows(d), CRITERION)}), flush=True)
     sys.exit(0)
-
 
 
 def target_actor_of(model):
@@ -102,7 +85,7 @@ model.learn(total_timesteps=steps, log_interval=10)
 wall = time.time() - t0
 model.save(os.path.join(out, "model.zip"))
 rows = read_rows(out)
-metrics = training_metrics(rows)
+metrics = training_metrics(rows, CRITERION)
 print(f"sb3 ddpg e2 seed {seed} first {metrics.get('first_step_at_criterion')} wall {wall:.0f}s "
       f"final {rows[-1]['rollout/success_rate']}", flush=True)
 result = {"lib": "sb3-2.2.1", "algo": "ddpg", "experiment": EXPERIMENT, "seed": seed, "steps": steps,

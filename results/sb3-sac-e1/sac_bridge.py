@@ -27,25 +27,10 @@ from stable_baselines3.common.noise import NormalActionNoise
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "sb3-anchor"))
-from bridge_env import Bridge, SERVER, prediction_test
+from bridge_env import Bridge, SERVER, prediction_test, training_metrics
 
 EXPERIMENT = "experiments/ur3_e1_sac.toml"
 CRITERION = 0.98
-
-
-def training_metrics(rows):
-    """THESIS_CODE.md §2.2 on SB3's logged rows (every 10 episodes)."""
-    rows = [r for r in rows if r.get("rollout/success_rate")]
-    sr = [float(r["rollout/success_rate"]) for r in rows]
-    first = next((i for i, s in enumerate(sr) if s >= CRITERION), None)
-    out = {"rows": len(rows), "fraction_at_criterion": sum(s >= CRITERION for s in sr) / len(rows),
-           "max_success": max(sr), "final_success": sr[-1]}
-    if first is not None:
-        after = rows[first:]
-        out["first_step_at_criterion"] = int(rows[first]["time/total_timesteps"])
-        out["mean_reward_from_criterion"] = float(np.mean([float(r["rollout/ep_rew_mean"]) for r in after]))
-        out["mean_length_from_criterion"] = float(np.mean([float(r["rollout/ep_len_mean"]) for r in after]))
-    return out
 
 
 seed, steps, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
@@ -59,7 +44,7 @@ model.set_logger(configure(out, ["csv"]))
 t0 = time.time()
 model.learn(total_timesteps=steps, log_interval=10)
 wall = time.time() - t0
-metrics = training_metrics(list(csv.DictReader(open(os.path.join(out, "progress.csv")))))
+metrics = training_metrics(list(csv.DictReader(open(os.path.join(out, "progress.csv")))), CRITERION)
 sampled = prediction_test(lambda o: model.predict(o, deterministic=False)[0], EXPERIMENT)
 mean_action = prediction_test(lambda o: model.predict(o, deterministic=True)[0], EXPERIMENT)
 result = {"lib": "sb3-2.2.1", "algo": "sac", "experiment": EXPERIMENT, "seed": seed, "steps": steps,
