@@ -21,7 +21,13 @@ progress.csv (first step at the 0.80 criterion, share of logged rows at it, high
 success, mean ep_rew_mean and ep_len_mean from the first row at it on) and the two prediction
 tests.
 
-Usage: python e2_bridge.py SEED STEPS OUTDIR [SERVER] [EXPERIMENT]   (see README.md beside this file)
+With `--her` first it trains DDPG+HER instead (THESIS_CODE.md §2.1: HerReplayBuffer, goal
+selection "future", n_sampled_goal 4, n_critics 2, copy_info_dict False), the relabelled
+rewards answered by armgym itself (the server's `reward` request: `EnvSpec::compute_reward`,
+E2's −(d + γ_O/(1 + ‖p − p_O‖)) from the achieved position), the experiment defaulting to
+experiments/ur3_e2_ddpg_her.toml.
+
+Usage: python e2_bridge.py [--her] SEED STEPS OUTDIR [SERVER] [EXPERIMENT]   (see README.md beside this file)
        python e2_bridge.py --metrics OUTDIR...   (the training metrics of finished runs, JSON lines)
        python e2_bridge.py --predict OUTDIR SERVER EXPERIMENT   (the prediction tests of OUTDIR/model.zip)
 EXPERIMENT defaults to experiments/ur3_e2_ddpg.toml; any E2 DDPG experiment of the same action
@@ -31,7 +37,7 @@ import os, sys, time, csv, json
 import numpy as np
 import torch
 torch.set_num_threads(1)
-from stable_baselines3 import DDPG
+from stable_baselines3 import DDPG, HerReplayBuffer
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.logger import configure
 
@@ -73,12 +79,35 @@ if sys.argv[1] == "--predict":
           flush=True)
     sys.exit(0)
 
-seed, steps, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
-server = sys.argv[4] if len(sys.argv) > 4 else SERVER
-EXPERIMENT = sys.argv[5] if len(sys.argv) > 5 else "experiments/ur3_e2_ddpg.toml"
+
+
+class GoalBridge(Bridge):
+    """The bridge with HER's relabelling query, answered by armgym's own reward formula."""
+
+    def compute_reward(self, achieved_goal, desired_goal, info):
+        a = np.asarray(achieved_goal, np.float32).reshape(-1, 3)
+        d = np.asarray(desired_goal, np.float32).reshape(-1, 3)
+        pairs = np.concatenate([a, d], axis=1).ravel()
+        r = np.asarray(self._call("reward " + " ".join(repr(float(x)) for x in pairs)), np.float32)
+        return r if np.ndim(achieved_goal) > 1 else r[0]
+
+
+her = sys.argv[1] == "--her"
+args = sys.argv[2:] if her else sys.argv[1:]
+seed, steps, out = int(args[0]), int(args[1]), args[2]
+server = args[3] if len(args) > 3 else SERVER
+EXPERIMENT = args[4] if len(args) > 4 else ("experiments/ur3_e2_ddpg_her.toml" if her
+                                           else "experiments/ur3_e2_ddpg.toml")
 os.makedirs(out, exist_ok=True)
-env = Monitor(Bridge(server, seed, EXPERIMENT))
-model = DDPG("MultiInputPolicy", env, **published(seed))
+kw = published(seed)
+if her:
+    env = Monitor(GoalBridge(server, seed, EXPERIMENT))
+    kw["policy_kwargs"] = {"net_arch": [256, 256, 256], "n_critics": 2}
+    kw["replay_buffer_class"] = HerReplayBuffer
+    kw["replay_buffer_kwargs"] = {"goal_selection_strategy": "future", "n_sampled_goal": 4}
+else:
+    env = Monitor(Bridge(server, seed, EXPERIMENT))
+model = DDPG("MultiInputPolicy", env, **kw)
 model.set_logger(configure(out, ["csv"]))
 t0 = time.time()
 model.learn(total_timesteps=steps, log_interval=10)
@@ -86,9 +115,10 @@ wall = time.time() - t0
 model.save(os.path.join(out, "model.zip"))
 rows = read_rows(out)
 metrics = training_metrics(rows, CRITERION)
-print(f"sb3 ddpg e2 seed {seed} first {metrics.get('first_step_at_criterion')} wall {wall:.0f}s "
+algo = "ddpg_her" if her else "ddpg"
+print(f"sb3 {algo} e2 seed {seed} first {metrics.get('first_step_at_criterion')} wall {wall:.0f}s "
       f"final {rows[-1]['rollout/success_rate']}", flush=True)
-result = {"lib": "sb3-2.2.1", "algo": "ddpg", "experiment": EXPERIMENT, "seed": seed, "steps": steps,
+result = {"lib": "sb3-2.2.1", "algo": algo, "experiment": EXPERIMENT, "seed": seed, "steps": steps,
           "wall_s": round(wall), "training": metrics, **prediction_tests(model, EXPERIMENT, server)}
 with open(os.path.join(out, "result.json"), "w") as f:
     json.dump(result, f, indent=1)

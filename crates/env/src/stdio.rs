@@ -10,6 +10,7 @@
 //! | `reset` | the [`OBS_LEN`] observation values, then `is_success` (0/1) |
 //! | `observe` | the same for the current state, without a reset (after [`Env::new`], the episode it drew: the first target of the environment's stream) |
 //! | `step ax ay az` | [`OBS_LEN`] observation values, reward, terminated, truncated, is_success (0/1) |
+//! | `reward a₁ a₂ a₃ d₁ d₂ d₃ …` | one reward per (achieved, desired) pair of six numbers, in observation form: [`EnvSpec::compute_reward`](crate::EnvSpec::compute_reward), what hindsight relabelling asks |
 //! | `quit`, or end of input | — (serving ends) |
 //!
 //! Anything else is answered with a line starting `error: ` and serving goes on.
@@ -67,6 +68,32 @@ pub fn serve<R: BufRead, W: Write>(
                     _ => {
                         let _ = write!(reply, "error: step needs {ACTION_LEN} numbers");
                     }
+                }
+            }
+            Some("reward") => {
+                let v: Result<Vec<f32>, _> = words.map(str::parse::<f32>).collect();
+                match v {
+                    Ok(v) if !v.is_empty() && v.len() % 6 == 0 => {
+                        let n = v.len() / 6;
+                        let (mut achieved, mut desired) = (Vec::with_capacity(3 * n), Vec::with_capacity(3 * n));
+                        for pair in v.chunks_exact(6) {
+                            achieved.extend_from_slice(&pair[..3]);
+                            desired.extend_from_slice(&pair[3..]);
+                        }
+                        let mut rewards = vec![0.0_f32; n];
+                        match env.spec().compute_reward(&achieved, &desired, &mut rewards) {
+                            Ok(()) => {
+                                let words: Vec<String> = rewards.iter().map(f32::to_string).collect();
+                                reply.push_str(&words.join(" "));
+                            }
+                            Err(e) => {
+                                let _ = write!(reply, "error: {e}");
+                            }
+                        }
+                    }
+                    _ => reply.push_str(
+                        "error: reward needs numbers in groups of six (achieved x y z, desired x y z)",
+                    ),
                 }
             }
             Some("quit") => return Ok(()),

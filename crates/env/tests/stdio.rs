@@ -89,3 +89,61 @@ fn observe_is_the_current_state_and_a_fresh_copy_is_the_vec_envs_first_episode()
         assert_ne!(&lines[3][9..12], &lines[0][9..12], "copy {i}");
     }
 }
+
+/// `reward` is hindsight relabelling's query: given back each step's own (achieved, desired)
+/// pair it answers that step's reward (to f32 rounding: the step computes it from the f64
+/// state), one reward per pair, several pairs per request; a goal moved onto the achieved
+/// position leaves only E2's obstacle term.
+#[test]
+fn reward_relabels_with_the_steps_own_formula() {
+    let s = spec("ur3", EnvConfig::for_task("e2"));
+    let mut env = Env::new(s.clone(), 7, 0);
+    env.reset();
+    let steps: Vec<_> = [[0.2f32, -0.4, -1.0], [1.0, 0.3, -0.6], [-0.5, 0.5, 0.5]]
+        .iter()
+        .map(|a| env.step(*a))
+        .collect();
+    let mut input = String::from("reward");
+    for st in &steps {
+        for v in &st.obs[6..12] {
+            input.push_str(&format!(" {v}"));
+        }
+    }
+    // The first step's achieved position as its own goal.
+    input.push_str("\nreward");
+    for v in steps[0].obs[6..9].iter().chain(&steps[0].obs[6..9]) {
+        input.push_str(&format!(" {v}"));
+    }
+    input.push_str("\nreward 1 2 3 4 5\nreward\n");
+    let mut out = Vec::new();
+    serve(&mut Env::new(s.clone(), 7, 0), input.as_bytes(), &mut out).unwrap();
+    let text = String::from_utf8(out).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 4, "{text}");
+    let r = numbers(lines[0]);
+    assert_eq!(r.len(), steps.len());
+    for (k, (got, st)) in r.iter().zip(&steps).enumerate() {
+        assert!(
+            (got - st.reward).abs() <= 1e-5 * st.reward.abs().max(1.0),
+            "step {k}: {got} vs {}",
+            st.reward
+        );
+    }
+    let at_goal = numbers(lines[1]);
+    let p = steps[0].obs[6..9].to_vec();
+    let obstacle_only = f64::from(steps[0].reward)
+        + (s.decode_position(&p) - s.decode_position(&steps[0].obs[9..12])).norm();
+    assert_eq!(at_goal.len(), 1);
+    assert!(at_goal[0] < 0.0, "E2's obstacle term is a penalty");
+    assert!(
+        (f64::from(at_goal[0]) - obstacle_only).abs() < 1e-5,
+        "{} vs {obstacle_only}",
+        at_goal[0]
+    );
+    for line in &lines[2..] {
+        assert!(
+            line.starts_with("error: reward needs numbers in groups of six"),
+            "{line}"
+        );
+    }
+}
