@@ -1,5 +1,6 @@
-"""Cross-check, not part of armgym: Stable-Baselines3's DDPG trained on armgym's own E2 UR3
-environment, so that only the agent differs from `armgym train experiments/ur3_e2_ddpg.toml`.
+"""Cross-check, not part of armgym: Stable-Baselines3's DDPG (or TD3, with or without HER, flags
+below) trained on armgym's own E2 UR3 environment, so that only the agent differs from `armgym
+train experiments/ur3_e2_ddpg.toml`.
 
 The environment runs in armgym (`cargo run --release -p armgym-env --example stdio_server --
 experiments/ur3_e2_ddpg.toml SEED`: informed IK, self-collision, the obstacle with its 2 mm
@@ -27,9 +28,13 @@ rewards answered by armgym itself (the server's `reward` request: `EnvSpec::comp
 E2's −(d + γ_O/(1 + ‖p − p_O‖)) from the achieved position), the experiment defaulting to
 experiments/ur3_e2_ddpg_her.toml.
 
-Usage: python e2_bridge.py [--her] SEED STEPS OUTDIR [SERVER] [EXPERIMENT]   (see README.md beside this file)
+With `--td3` it trains TD3 (SB3 2.2.1's defaults: policy delay 2, target noise 0.2 clipped at
+0.5; two critics, as every TD3), with or without `--her`; the experiment then defaults to
+experiments/ur3_e2_td3.toml or experiments/ur3_e2_td3_her.toml.
+
+Usage: python e2_bridge.py [--td3] [--her] SEED STEPS OUTDIR [SERVER] [EXPERIMENT]   (see README.md beside this file)
        python e2_bridge.py --metrics OUTDIR...   (the training metrics of finished runs, JSON lines)
-       python e2_bridge.py --predict OUTDIR SERVER EXPERIMENT   (the prediction tests of OUTDIR/model.zip)
+       python e2_bridge.py [--td3] [--her] --predict OUTDIR SERVER EXPERIMENT   (the prediction tests of OUTDIR/model.zip)
 EXPERIMENT defaults to experiments/ur3_e2_ddpg.toml; any E2 DDPG experiment of the same action
 and observation sizes works (for instance experiments/irb14000_left_e2_ddpg.toml).
 """
@@ -37,7 +42,7 @@ import os, sys, time, csv, json
 import numpy as np
 import torch
 torch.set_num_threads(1)
-from stable_baselines3 import DDPG, HerReplayBuffer
+from stable_baselines3 import DDPG, TD3, HerReplayBuffer
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.logger import configure
 
@@ -51,10 +56,26 @@ def read_rows(out):
     return list(csv.DictReader(open(os.path.join(out, "progress.csv"))))
 
 
+flags = set()
+while len(sys.argv) > 1 and sys.argv[1] in ("--td3", "--her"):
+    flags.add(sys.argv.pop(1))
+ALGO = TD3 if "--td3" in flags else DDPG
+
 if sys.argv[1] == "--metrics":
     for d in sys.argv[2:]:
         print(json.dumps({"run": d, **training_metrics(read_rows(d), CRITERION)}), flush=True)
     sys.exit(0)
+
+
+class GoalBridge(Bridge):
+    """The bridge with HER's relabelling query, answered by armgym's own reward formula."""
+
+    def compute_reward(self, achieved_goal, desired_goal, info):
+        a = np.asarray(achieved_goal, np.float32).reshape(-1, 3)
+        d = np.asarray(desired_goal, np.float32).reshape(-1, 3)
+        pairs = np.concatenate([a, d], axis=1).ravel()
+        r = np.asarray(self._call("reward " + " ".join(repr(float(x)) for x in pairs)), np.float32)
+        return r if np.ndim(achieved_goal) > 1 else r[0]
 
 
 def target_actor_of(model):
@@ -74,40 +95,31 @@ def prediction_tests(model, experiment, server):
 
 if sys.argv[1] == "--predict":
     out, server, experiment = sys.argv[2:5]
-    model = DDPG.load(os.path.join(out, "model.zip"), device="cpu")
+    # A HER model loads only with an environment (its buffer's relabelling needs one).
+    env = GoalBridge(server, 0, experiment) if "--her" in flags else None
+    model = ALGO.load(os.path.join(out, "model.zip"), env=env, device="cpu")
     print(json.dumps({"run": out, "experiment": experiment, **prediction_tests(model, experiment, server)}),
           flush=True)
     sys.exit(0)
 
 
-
-class GoalBridge(Bridge):
-    """The bridge with HER's relabelling query, answered by armgym's own reward formula."""
-
-    def compute_reward(self, achieved_goal, desired_goal, info):
-        a = np.asarray(achieved_goal, np.float32).reshape(-1, 3)
-        d = np.asarray(desired_goal, np.float32).reshape(-1, 3)
-        pairs = np.concatenate([a, d], axis=1).ravel()
-        r = np.asarray(self._call("reward " + " ".join(repr(float(x)) for x in pairs)), np.float32)
-        return r if np.ndim(achieved_goal) > 1 else r[0]
-
-
-her = sys.argv[1] == "--her"
-args = sys.argv[2:] if her else sys.argv[1:]
+her = "--her" in flags
+algo = ("td3" if ALGO is TD3 else "ddpg") + ("_her" if her else "")
+args = sys.argv[1:]
 seed, steps, out = int(args[0]), int(args[1]), args[2]
 server = args[3] if len(args) > 3 else SERVER
-EXPERIMENT = args[4] if len(args) > 4 else ("experiments/ur3_e2_ddpg_her.toml" if her
-                                           else "experiments/ur3_e2_ddpg.toml")
+EXPERIMENT = args[4] if len(args) > 4 else f"experiments/ur3_e2_{algo}.toml"
 os.makedirs(out, exist_ok=True)
 kw = published(seed)
 if her:
     env = Monitor(GoalBridge(server, seed, EXPERIMENT))
+    # n_critics 2: the thesis's HER runs pass it (DDPG's default is one; TD3's is two anyway).
     kw["policy_kwargs"] = {"net_arch": [256, 256, 256], "n_critics": 2}
     kw["replay_buffer_class"] = HerReplayBuffer
     kw["replay_buffer_kwargs"] = {"goal_selection_strategy": "future", "n_sampled_goal": 4}
 else:
     env = Monitor(Bridge(server, seed, EXPERIMENT))
-model = DDPG("MultiInputPolicy", env, **kw)
+model = ALGO("MultiInputPolicy", env, **kw)
 model.set_logger(configure(out, ["csv"]))
 t0 = time.time()
 model.learn(total_timesteps=steps, log_interval=10)
@@ -115,7 +127,6 @@ wall = time.time() - t0
 model.save(os.path.join(out, "model.zip"))
 rows = read_rows(out)
 metrics = training_metrics(rows, CRITERION)
-algo = "ddpg_her" if her else "ddpg"
 print(f"sb3 {algo} e2 seed {seed} first {metrics.get('first_step_at_criterion')} wall {wall:.0f}s "
       f"final {rows[-1]['rollout/success_rate']}", flush=True)
 result = {"lib": "sb3-2.2.1", "algo": algo, "experiment": EXPERIMENT, "seed": seed, "steps": steps,
