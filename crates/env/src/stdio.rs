@@ -73,27 +73,8 @@ pub fn serve<R: BufRead, W: Write>(
             Some("reward") => {
                 let v: Result<Vec<f32>, _> = words.map(str::parse::<f32>).collect();
                 match v {
-                    Ok(v) if !v.is_empty() && v.len() % 6 == 0 => {
-                        let n = v.len() / 6;
-                        let (mut achieved, mut desired) = (Vec::with_capacity(3 * n), Vec::with_capacity(3 * n));
-                        for pair in v.chunks_exact(6) {
-                            achieved.extend_from_slice(&pair[..3]);
-                            desired.extend_from_slice(&pair[3..]);
-                        }
-                        let mut rewards = vec![0.0_f32; n];
-                        match env.spec().compute_reward(&achieved, &desired, &mut rewards) {
-                            Ok(()) => {
-                                let words: Vec<String> = rewards.iter().map(f32::to_string).collect();
-                                reply.push_str(&words.join(" "));
-                            }
-                            Err(e) => {
-                                let _ = write!(reply, "error: {e}");
-                            }
-                        }
-                    }
-                    _ => reply.push_str(
-                        "error: reward needs numbers in groups of six (achieved x y z, desired x y z)",
-                    ),
+                    Ok(v) if !v.is_empty() && v.len() % 6 == 0 => push_rewards(&mut reply, env, &v),
+                    _ => reply.push_str(REWARD_USAGE),
                 }
             }
             Some("quit") => return Ok(()),
@@ -104,6 +85,31 @@ pub fn serve<R: BufRead, W: Write>(
         }
         writeln!(output, "{reply}")?;
         output.flush()?;
+    }
+}
+
+const REWARD_USAGE: &str =
+    "error: reward needs numbers in groups of six (achieved x y z, desired x y z)";
+
+/// The rewards of the (achieved, desired) pairs in `v` (six numbers each), or the error.
+fn push_rewards(reply: &mut String, env: &Env, v: &[f32]) {
+    let n = v.len() / 6;
+    let (mut achieved, mut desired) = (Vec::with_capacity(3 * n), Vec::with_capacity(3 * n));
+    for pair in v.chunks_exact(6) {
+        achieved.extend_from_slice(&pair[..3]);
+        desired.extend_from_slice(&pair[3..]);
+    }
+    let mut rewards = vec![0.0_f32; n];
+    match env.spec().compute_reward(&achieved, &desired, &mut rewards) {
+        Ok(()) => {
+            for (i, r) in rewards.iter().enumerate() {
+                let sep = if i == 0 { "" } else { " " };
+                let _ = write!(reply, "{sep}{r}");
+            }
+        }
+        Err(e) => {
+            let _ = write!(reply, "error: {e}");
+        }
     }
 }
 
