@@ -5,6 +5,13 @@ mod common;
 use armgym_env::{stdio::serve, Env, EnvConfig};
 use common::spec;
 
+/// What the server answers to `input` on `env`, as text.
+fn replies(mut env: Env, input: &str) -> String {
+    let mut out = Vec::new();
+    serve(&mut env, input.as_bytes(), &mut out).unwrap();
+    String::from_utf8(out).unwrap()
+}
+
 fn numbers(line: &str) -> Vec<f32> {
     line.split_whitespace()
         .map(|w| w.parse().unwrap())
@@ -25,9 +32,7 @@ fn replies_are_the_environment_stepped_directly() {
         input.push_str(&format!("step {} {} {}\n", a[0], a[1], a[2]));
     }
     input.push_str("fly 1\n\nstep 1 2\nreset\nquit\nreset\n");
-    let mut out = Vec::new();
-    serve(&mut Env::new(s.clone(), 4, 0), input.as_bytes(), &mut out).unwrap();
-    let text = String::from_utf8(out).unwrap();
+    let text = replies(Env::new(s.clone(), 4, 0), &input);
     let lines: Vec<&str> = text.lines().collect();
     // reset, four steps, three errors, reset; nothing after quit.
     assert_eq!(lines.len(), 9, "{text}");
@@ -65,15 +70,8 @@ fn observe_is_the_current_state_and_a_fresh_copy_is_the_vec_envs_first_episode()
     let mut first = vec![0.0f32; n * OBS_LEN];
     vec_env.observe(&mut first).unwrap();
     for i in 0..n {
-        let mut out = Vec::new();
         let input = "observe\nstep 0.5 -0.5 0.25\nobserve\nreset\n";
-        serve(
-            &mut Env::new(s.clone(), 12345, i as u64),
-            input.as_bytes(),
-            &mut out,
-        )
-        .unwrap();
-        let text = String::from_utf8(out).unwrap();
+        let text = replies(Env::new(s.clone(), 12345, i as u64), input);
         let lines: Vec<Vec<f32>> = text.lines().map(numbers).collect();
         assert_eq!(
             &lines[0][..OBS_LEN],
@@ -115,9 +113,7 @@ fn reward_relabels_with_the_steps_own_formula() {
         input.push_str(&format!(" {v}"));
     }
     input.push_str("\nreward 1 2 3 4 5\nreward\n");
-    let mut out = Vec::new();
-    serve(&mut Env::new(s.clone(), 7, 0), input.as_bytes(), &mut out).unwrap();
-    let text = String::from_utf8(out).unwrap();
+    let text = replies(Env::new(s.clone(), 7, 0), &input);
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), 4, "{text}");
     let r = numbers(lines[0]);
