@@ -32,9 +32,16 @@ With `--td3` it trains TD3 (SB3 2.2.1's defaults: policy delay 2, target noise 0
 0.5; two critics, as every TD3), with or without `--her`; the experiment then defaults to
 experiments/ur3_e2_td3.toml or experiments/ur3_e2_td3_her.toml.
 
-Usage: python e2_bridge.py [--td3] [--her] SEED STEPS OUTDIR [SERVER] [EXPERIMENT]   (see README.md beside this file)
+With `--sac` it trains SAC (THESIS_CODE.md §2.1: the Gaussian action noise 0.1 added to SAC's
+sample too, n_critics 2, train_freq 1, gradient_steps 1, ent_coef and target_entropy 'auto',
+log_std_init -3; SB3 2.2.1's defaults otherwise), with or without `--her`; the experiment then
+defaults to experiments/ur3_e2_sac.toml or experiments/ur3_e2_sac_her.toml. SAC keeps no target
+actor, so its prediction tests are the sampled actions (`predict`'s default for SAC, the
+thesis's way) and the mean action.
+
+Usage: python e2_bridge.py [--td3|--sac] [--her] SEED STEPS OUTDIR [SERVER] [EXPERIMENT]   (see README.md beside this file)
        python e2_bridge.py --metrics OUTDIR...   (the training metrics of finished runs, JSON lines)
-       python e2_bridge.py [--td3] [--her] --predict OUTDIR SERVER EXPERIMENT   (the prediction tests of OUTDIR/model.zip)
+       python e2_bridge.py [--td3|--sac] [--her] --predict OUTDIR SERVER EXPERIMENT   (the prediction tests of OUTDIR/model.zip)
 EXPERIMENT defaults to experiments/ur3_e2_ddpg.toml; any E2 DDPG experiment of the same action
 and observation sizes works (for instance experiments/irb14000_left_e2_ddpg.toml).
 """
@@ -42,7 +49,7 @@ import os, sys, time, csv, json
 import numpy as np
 import torch
 torch.set_num_threads(1)
-from stable_baselines3 import DDPG, TD3, HerReplayBuffer
+from stable_baselines3 import DDPG, SAC, TD3, HerReplayBuffer
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.logger import configure
 
@@ -57,9 +64,11 @@ def read_rows(out):
 
 
 flags = set()
-while len(sys.argv) > 1 and sys.argv[1] in ("--td3", "--her"):
+while len(sys.argv) > 1 and sys.argv[1] in ("--td3", "--sac", "--her"):
     flags.add(sys.argv.pop(1))
-ALGO = TD3 if "--td3" in flags else DDPG
+if {"--td3", "--sac"} <= flags:
+    sys.exit("e2_bridge.py: --td3 and --sac exclude each other")
+ALGO = TD3 if "--td3" in flags else SAC if "--sac" in flags else DDPG
 
 if sys.argv[1] == "--metrics":
     for d in sys.argv[2:]:
@@ -87,6 +96,12 @@ def target_actor_of(model):
 
 
 def prediction_tests(model, experiment, server):
+    if ALGO is SAC:
+        sampled = prediction_test(lambda o: model.predict(o, deterministic=False)[0], experiment,
+                                  server, as_armgym_eval=True)
+        mean = prediction_test(lambda o: model.predict(o, deterministic=True)[0], experiment,
+                               server, as_armgym_eval=True)
+        return {"prediction_sampled": sampled, "prediction_mean_action": mean}
     trained = prediction_test(lambda o: model.predict(o, deterministic=True)[0], experiment, server,
                               as_armgym_eval=True)
     target = prediction_test(target_actor_of(model), experiment, server, as_armgym_eval=True)
@@ -104,17 +119,21 @@ if sys.argv[1] == "--predict":
 
 
 her = "--her" in flags
-algo = ("td3" if ALGO is TD3 else "ddpg") + ("_her" if her else "")
+algo = {TD3: "td3", SAC: "sac", DDPG: "ddpg"}[ALGO] + ("_her" if her else "")
 args = sys.argv[1:]
 seed, steps, out = int(args[0]), int(args[1]), args[2]
 server = args[3] if len(args) > 3 else SERVER
 EXPERIMENT = args[4] if len(args) > 4 else f"experiments/ur3_e2_{algo}.toml"
 os.makedirs(out, exist_ok=True)
 kw = published(seed)
+if ALGO is SAC:
+    # SB3 2.2.1's SAC defaults, which the thesis's scripts did not change (THESIS_CODE.md §2.1).
+    kw.update(train_freq=1, gradient_steps=1, ent_coef="auto", target_entropy="auto")
+    kw["policy_kwargs"] = {"net_arch": [256, 256, 256], "n_critics": 2, "log_std_init": -3}
 if her:
     env = Monitor(GoalBridge(server, seed, EXPERIMENT))
     # n_critics 2: the thesis's HER runs pass it (DDPG's default is one; TD3's is two anyway).
-    kw["policy_kwargs"] = {"net_arch": [256, 256, 256], "n_critics": 2}
+    kw["policy_kwargs"] = {**kw["policy_kwargs"], "n_critics": 2}
     kw["replay_buffer_class"] = HerReplayBuffer
     kw["replay_buffer_kwargs"] = {"goal_selection_strategy": "future", "n_sampled_goal": 4}
 else:

@@ -264,23 +264,27 @@ pub fn load(
     Box<dyn armgym_rl::OffPolicyAlgorithm>,
     armgym_rl::ActorWeights,
 )> {
-    let (resolved, agent, acting) =
-        run::load_policy_run(run_dir, actor.weights()).map_err(run_error)?;
-    if actor == ActorArg::Auto {
-        let validated = armgym_rl::delivery::read_delivery(run_dir)
-            .map_err(run_error)?
-            .is_some();
-        let why = match (acting, agent.has_target_actor(), validated) {
-            (armgym_rl::ActorWeights::Target, _, true) => {
-                "its Polyak-averaged actor, chosen on validation targets"
-            }
-            (armgym_rl::ActorWeights::Online, _, true) => {
-                "its trained actor, chosen on validation targets over the averaged one"
-            }
-            (armgym_rl::ActorWeights::Target, _, false) => "its Polyak-averaged actor",
-            (_, true, false) => "its trained actor: the policy folder has no actor_target.bpk",
-            (_, false, false) => "its only actor",
-        };
+    let run::LoadedPolicy {
+        resolved,
+        agent,
+        actor: acting,
+        choice,
+    } = run::load_policy_run(run_dir, actor.weights()).map_err(run_error)?;
+    let why = match (choice, acting) {
+        (run::ActorChoice::Asked, _) => None,
+        (run::ActorChoice::Validated, armgym_rl::ActorWeights::Target) => {
+            Some("its Polyak-averaged actor, chosen on validation targets")
+        }
+        (run::ActorChoice::Validated, armgym_rl::ActorWeights::Online) => {
+            Some("its trained actor, chosen on validation targets over the averaged one")
+        }
+        (run::ActorChoice::Averaged, _) => Some("its Polyak-averaged actor"),
+        (run::ActorChoice::NoAveragedCopy, _) => {
+            Some("its trained actor: the policy folder has no actor_target.bpk")
+        }
+        (run::ActorChoice::OnlyActor, _) => Some("its only actor"),
+    };
+    if let Some(why) = why {
         eprintln!(
             "armgym: {} acts with the {} actor ({why}; --actor online|target chooses)",
             agent.name(),

@@ -49,7 +49,12 @@ impl PyPolicy {
             )));
         }
         crate::errors::require_file(&run_dir.join("config.toml"), "run configuration")?;
-        let (resolved, agent, acting) = armgym_rl::run::load_policy_run(&run_dir, choice)
+        let armgym_rl::run::LoadedPolicy {
+            resolved,
+            agent,
+            actor: acting,
+            ..
+        } = armgym_rl::run::load_policy_run(&run_dir, choice)
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
         let robot_file = std::path::absolute(&resolved.experiment.robot_file)
             .unwrap_or_else(|_| resolved.experiment.robot_file.clone());

@@ -337,48 +337,95 @@ pub fn load_run(
     Ok((resolved, agent))
 }
 
+/// Why an actor acts in a run loaded by [`load_policy_run`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ActorChoice {
+    /// The caller named it.
+    Asked,
+    /// The run's `policy/delivered.json` names it: chosen on validation targets when training
+    /// ended ([`crate::delivery`]).
+    Validated,
+    /// No recorded delivery: the Polyak-averaged actor (DDPG's/TD3's target actor, SAC's
+    /// averaged actor), [`ActorWeights::delivered`].
+    Averaged,
+    /// No recorded delivery and no averaged actor in the weights (a checkpoint or policy folder
+    /// from before it was kept: no `actor_target.bpk`): the trained actor.
+    NoAveragedCopy,
+    /// The agent keeps one actor only (SAC with `agent.actor_average_tau = 0`).
+    OnlyActor,
+}
+
+/// A run loaded to act ([`load_policy_run`]): its configuration, its agent with `actor`
+/// acting, and why that actor.
+pub struct LoadedPolicy {
+    /// The run's resolved configuration (`config.toml`).
+    pub resolved: Resolved,
+    /// The agent, its acting actor's weights loaded.
+    pub agent: Box<dyn OffPolicyAlgorithm>,
+    /// Which actor acts.
+    pub actor: ActorWeights,
+    /// Why it does.
+    pub choice: ActorChoice,
+}
+
 /// Loads a run's agent as [`load_run`] does, with `actor` acting, or without one (`None`) the
 /// actor the run delivers: the one its `policy/delivered.json` names (chosen on validation
 /// targets when training ended, [`crate::delivery`]), else [`ActorWeights::delivered`]
-/// (DDPG's and TD3's target actor, SAC's averaged actor); returns which actor acts. A run
-/// whose checkpoint or policy folder predates the averaged actor (no `actor_target.bpk`)
-/// delivers its trained actor, and the returned [`ActorWeights::Online`] says so; an explicit
-/// `Some(actor)` is exactly [`load_run`].
+/// (DDPG's and TD3's target actor, SAC's averaged actor). A run whose checkpoint or policy
+/// folder predates the averaged actor (no `actor_target.bpk`) delivers its trained actor;
+/// [`LoadedPolicy::choice`] says which case it was. An explicit `Some(actor)` is exactly
+/// [`load_run`].
 ///
 /// # Errors
-/// As [`load_run`].
+/// As [`load_run`], and a `policy/delivered.json` that cannot be read
+/// ([`crate::delivery::read_delivery`]).
 pub fn load_policy_run(
     run_dir: &Path,
     actor: Option<ActorWeights>,
-) -> Result<(Resolved, Box<dyn OffPolicyAlgorithm>, ActorWeights), RunError> {
+) -> Result<LoadedPolicy, RunError> {
+    let loaded = |(resolved, agent), actor, choice| LoadedPolicy {
+        resolved,
+        agent,
+        actor,
+        choice,
+    };
     if let Some(actor) = actor {
-        let (resolved, agent) = load_run(run_dir, actor)?;
-        return Ok((resolved, agent, actor));
+        return Ok(loaded(load_run(run_dir, actor)?, actor, ActorChoice::Asked));
     }
-    // The actor its validation chose (crate::delivery), where the run has one.
     if let Some(delivery) = crate::delivery::read_delivery(run_dir)? {
         let actor = delivery.weights().map_err(RunError::Config)?;
-        let (resolved, agent) = load_run(run_dir, actor)?;
-        return Ok((resolved, agent, actor));
+        return Ok(loaded(
+            load_run(run_dir, actor)?,
+            actor,
+            ActorChoice::Validated,
+        ));
     }
-    // Else it depends on its algorithm: read its configuration first (a second, cheap build
-    // of the agent), then whether its newest weights hold a target actor.
-    let (resolved, agent) = load_run(run_dir, ActorWeights::Online)?;
-    let mut actor = ActorWeights::delivered(agent.has_target_actor());
-    if actor == ActorWeights::Target {
-        let dir = match latest_checkpoint(run_dir) {
-            Some(ckpt) => ckpt.join("agent"),
-            None => run_dir.join(POLICY_DIR),
-        };
-        if !dir.join(ActorWeights::Target.file()).is_file() {
-            actor = ActorWeights::Online;
-        }
+    // Else it depends on the algorithm and on what its newest weights hold.
+    let (resolved, mut agent) = load_run(run_dir, ActorWeights::Online)?;
+    if !agent.has_target_actor() {
+        return Ok(loaded(
+            (resolved, agent),
+            ActorWeights::Online,
+            ActorChoice::OnlyActor,
+        ));
     }
-    if actor == ActorWeights::Online {
-        return Ok((resolved, agent, actor));
+    let dir = match latest_checkpoint(run_dir) {
+        Some(ckpt) => ckpt.join("agent"),
+        None => run_dir.join(POLICY_DIR),
+    };
+    if !dir.join(ActorWeights::Target.file()).is_file() {
+        let choice = ActorChoice::NoAveragedCopy;
+        return Ok(loaded((resolved, agent), ActorWeights::Online, choice));
     }
-    let (resolved, agent) = load_run(run_dir, actor)?;
-    Ok((resolved, agent, actor))
+    // The averaged actor's weights over the loaded ones: what load_run(Target) loads.
+    agent
+        .load_policy(&dir, ActorWeights::Target)
+        .map_err(|e| RunError::Train(e.into()))?;
+    Ok(loaded(
+        (resolved, agent),
+        ActorWeights::Target,
+        ActorChoice::Averaged,
+    ))
 }
 
 /// The default run directory `<logging.dir>/<name>/<run-id>`.

@@ -260,11 +260,39 @@ fn checkpoint_and_resume_keep_the_counters_and_the_agent() {
     // The actor the run delivers (no choice given) is TD3's target actor, and says so; the
     // summary names it too.
     assert_eq!(s.policy_actor.as_deref(), Some("target"));
-    let (_, mut d, which) = run::load_policy_run(&dir, None).unwrap();
+    let run::LoadedPolicy {
+        agent: mut d,
+        actor: which,
+        choice,
+        ..
+    } = run::load_policy_run(&dir, None).unwrap();
     assert_eq!(which, armgym_rl::ActorWeights::Target);
+    assert_eq!(
+        choice,
+        run::ActorChoice::Validated,
+        "train wrote policy/delivered.json"
+    );
     let mut act_d = vec![0.0; 15];
     d.act(&obs, true, &mut act_d).unwrap();
     assert_eq!(act_d, act_t);
+    // Without the delivery file (a run trained before deliveries) the averaged actor acts by
+    // default, loaded over the trained one's weights: the same actions as load_run(Target).
+    let delivered = armgym_rl::delivery::delivery_file(&dir);
+    let aside = dir.join("delivered.json.aside");
+    std::fs::rename(&delivered, &aside).unwrap();
+    let run::LoadedPolicy {
+        agent: mut d,
+        actor: which,
+        choice,
+        ..
+    } = run::load_policy_run(&dir, None).unwrap();
+    assert_eq!(
+        (which, choice),
+        (armgym_rl::ActorWeights::Target, run::ActorChoice::Averaged)
+    );
+    d.act(&obs, true, &mut act_d).unwrap();
+    assert_eq!(act_d, act_t);
+    std::fs::rename(&aside, &delivered).unwrap();
     let policy = dir.join(armgym_rl::POLICY_DIR);
     for (which, want) in [
         (armgym_rl::ActorWeights::Online, &act1),
