@@ -21,9 +21,8 @@ pub fn run(args: &DeliverArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     armgym_rl::delivery::require_final_policy(&args.run_dir)
         .map_err(crate::train_cmd::run_error)?;
     // The run's own thread count, as `armgym eval` acts with it: the same figures.
-    let threads = armgym_rl::run::load_run(&args.run_dir, armgym_rl::ActorWeights::Online)
+    let threads = armgym_rl::run::read_run_config(&args.run_dir)
         .map_err(crate::train_cmd::run_error)?
-        .0
         .run
         .training
         .threads;

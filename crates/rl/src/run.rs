@@ -270,6 +270,20 @@ fn train_on_this_thread(
     Ok(summary)
 }
 
+/// A run directory's configuration: its `config.toml` (the resolved experiment `train`
+/// wrote), resolved again — no agent built, no weights read.
+///
+/// # Errors
+/// A message naming `config.toml` when it cannot be read, parsed or resolved.
+pub fn read_run_config(run_dir: &Path) -> Result<Resolved, RunError> {
+    let config = run_dir.join("config.toml");
+    let text = std::fs::read_to_string(&config)
+        .map_err(|e| RunError::Config(format!("{}: cannot read: {e}", config.display())))?;
+    let doc: toml::Table = toml::from_str(&text)
+        .map_err(|e| RunError::Config(format!("{}: {e}", config.display())))?;
+    resolve(doc, &config).map_err(RunError::Config)
+}
+
 /// Loads the newest checkpoint's agent of a run directory, with its resolved experiment; a run
 /// without checkpoints (a committed result keeps only its final policy) loads
 /// `policy/actor.bpk`, enough to act and evaluate. With [`ActorWeights::Target`] the target
@@ -286,12 +300,7 @@ pub fn load_run(
     run_dir: &Path,
     actor: ActorWeights,
 ) -> Result<(Resolved, Box<dyn OffPolicyAlgorithm>), RunError> {
-    let config = run_dir.join("config.toml");
-    let text = std::fs::read_to_string(&config)
-        .map_err(|e| RunError::Config(format!("{}: cannot read: {e}", config.display())))?;
-    let doc: toml::Table = toml::from_str(&text)
-        .map_err(|e| RunError::Config(format!("{}: {e}", config.display())))?;
-    let resolved = resolve(doc, &config).map_err(RunError::Config)?;
+    let resolved = read_run_config(run_dir)?;
     let spec = env_spec(&resolved).map_err(RunError::Config)?;
     let env = ReachVecEnv::new(spec, 1, 0);
     let mut agent = build_agent(&resolved, &env).map_err(|e| RunError::Config(e.to_string()))?;
