@@ -4,7 +4,9 @@ from SB3's progress.csv) and of armgym (`summary.json`, `eval_prediction.txt` an
 Cells: first step at the 0.80 criterion, share of logged rows at it, highest rolling success,
 mean reward and length from the criterion on; prediction tests as success · mean reward ·
 mean length · position error (sums over the successes divided by 100).
-Usage: python3 table.py SB3_RUN... -- ARMGYM_RUN..."""
+With `--sac` first the two prediction columns are SAC's: sampled actions (the thesis's way;
+armgym's `eval_prediction.txt`) and the mean action (`eval_prediction_deterministic.txt`).
+Usage: python3 table.py [--sac] SB3_RUN... -- ARMGYM_RUN..."""
 import csv, json, sys
 
 
@@ -26,17 +28,23 @@ def row(name, first, share, high, rew, length, trained, target):
     print(line.replace("-", "\u2212"))
 
 
+sac = len(sys.argv) > 1 and sys.argv[1] == "--sac"
+if sac:
+    sys.argv.pop(1)
+SB3_TESTS = ("prediction_sampled", "prediction_mean_action") if sac else ("prediction_trained", "prediction_target")
+FILES = (("eval_prediction.txt", "eval_prediction_deterministic.txt") if sac
+         else ("eval_prediction.txt", "eval_prediction_target.txt"))
 split = sys.argv.index("--") if "--" in sys.argv else len(sys.argv)
 for run in sys.argv[1:split]:
     r = json.load(open(f"{run}/result.json"))
     t = r["training"]
     row(f"SB3 seed {r['seed']}", t.get("first_step_at_criterion"), t["fraction_at_criterion"],
         t["max_success"], t.get("mean_reward_from_criterion"), t.get("mean_length_from_criterion"),
-        prediction(r["prediction_trained"]), prediction(r["prediction_target"]))
+        *(prediction(r[k]) for k in SB3_TESTS))
 for run in sys.argv[split + 1:]:
     s = json.load(open(f"{run}/summary.json"))
     tests = []
-    for f in ("eval_prediction.txt", "eval_prediction_target.txt"):
+    for f in FILES:
         text = open(f"{run}/{f}").read()
         tests.append(prediction(json.loads(text[: text.index("\n}") + 2])))
     seed = run.rstrip("/").rsplit("seed", 1)[-1]
